@@ -1,0 +1,30 @@
+//! # shipland
+//!
+//! Simulates, controls and shows the autonomous landing of a UAV on the moving deck of a ship in severe,
+//! time-varying wind gusts.
+//!
+//! Data flows one way: a [`scenario::Scenario`] (TOML, validated) builds a [`sim::Sim`], whose fixed-step loop moves
+//! the kinematic ship ([`ship`]) in a rapier world ([`world`]), turns the wind ([`wind`]) into drag on the UAV
+//! ([`vehicle`]), asks a controller ([`control`]) for a force to track the reference ([`reference`]), and detects the
+//! touchdown from rapier's contacts. The finished [`sim::Run`] is summarised by [`metrics`] and written by
+//! [`output`]. Nothing in this core knows of rendering.
+//!
+//! ```
+//! let scenario = shipland::scenario::Scenario::paper();
+//! let run = shipland::sim::run(&scenario, shipland::scenario::ControllerKind::SmcDob).unwrap();
+//! assert_eq!(run.outcome, shipland::sim::Outcome::Landed);
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod control;
+pub mod jet;
+pub mod metrics;
+pub mod output;
+pub mod reference;
+pub mod scenario;
+pub mod ship;
+pub mod sim;
+pub mod vehicle;
+pub mod wind;
+pub mod world;

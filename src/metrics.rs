@@ -1,0 +1,257 @@
+//! Summary figures of a run: the outcome, the touchdown, tracking over the approach and per gust window, the
+//! observer's estimation error, and the use of the control force.
+
+use crate::sim::{Outcome, Run, Sample};
+use serde::Serialize;
+
+/// A gust's window for metrics runs from its onset to this long after its decay ends (the response lags the gust).
+pub const GUST_SETTLE_S: f64 = 2.0;
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// `landed`, `hard_landing`, `missed_deck`, `crashed`, `diverged` or `timeout`.
+    pub outcome: Outcome,
+    /// Why, in words, when the outcome needs one.
+    pub reason: Option<String>,
+    /// `smc-dob`, `smc` or `pid`.
+    pub controller: String,
+    /// The scenario's name.
+    pub scenario: String,
+    /// The scenario's seed.
+    pub seed: u64,
+    /// Simulated time.
+    pub sim_time_s: f64,
+    /// Nominal touchdown time of the reference.
+    pub nominal_touchdown_s: f64,
+    /// First contact, or null.
+    pub touchdown: Option<TouchdownSummary>,
+    /// Tracking over the approach, until first contact.
+    pub tracking: TrackingSummary,
+    /// Observer estimation error over the approach, or null without an observer.
+    pub observer: Option<ObserverSummary>,
+    /// Use of the control force over the approach.
+    pub control: ControlSummary,
+}
+
+/// Touchdown figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TouchdownSummary {
+    /// Time of first contact.
+    pub time_s: f64,
+    /// Distance of the gear centre from the target in the deck plane.
+    pub position_error_m: f64,
+    /// Along the deck (forward positive).
+    pub longitudinal_error_m: f64,
+    /// Across the deck (port positive).
+    pub lateral_error_m: f64,
+    /// Sink rate relative to the deck (positive down).
+    pub sink_rate_mps: f64,
+    /// Speed relative to the deck in its plane.
+    pub relative_speed_mps: f64,
+    /// Roll relative to the deck.
+    pub relative_roll_deg: f64,
+    /// Pitch relative to the deck.
+    pub relative_pitch_deg: f64,
+    /// Bounces after first contact.
+    pub bounces: u32,
+    /// Slide across the deck after first contact.
+    pub slide_m: f64,
+    /// Whether the gear is on the flight deck at the end.
+    pub on_deck_at_end: bool,
+}
+
+/// Tracking error figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TrackingSummary {
+    /// RMS of ‖e_p‖.
+    pub rms_error_m: f64,
+    /// Maximum of ‖e_p‖.
+    pub max_error_m: f64,
+    /// Maximum |e_p| per axis.
+    pub max_error_axis_m: [f64; 3],
+    /// Per gust window.
+    pub gusts: Vec<GustSummary>,
+}
+
+/// Tracking in one gust's window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GustSummary {
+    /// The gust's label.
+    pub name: String,
+    /// Onset.
+    pub start_s: f64,
+    /// End of the window (decay end + [`GUST_SETTLE_S`]).
+    pub end_s: f64,
+    /// Maximum ‖e_p‖ in the window.
+    pub max_error_m: f64,
+    /// RMS ‖e_p‖ in the window.
+    pub rms_error_m: f64,
+}
+
+/// Observer figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverSummary {
+    /// RMS of ‖F_d − F̂_d‖.
+    pub rms_error_n: f64,
+    /// Maximum of ‖F_d − F̂_d‖ (after the first 0.5 s of convergence from a zero estimate).
+    pub max_error_n: f64,
+    /// The observer's bandwidth L.
+    pub gain_per_s: f64,
+}
+
+/// Control force figures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ControlSummary {
+    /// Largest applied force norm.
+    pub max_force_n: f64,
+    /// Fraction of approach samples with a saturated command.
+    pub saturated_fraction: f64,
+}
+
+fn rms(values: impl Iterator<Item = f64>) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for v in values {
+        sum += v * v;
+        n += 1;
+    }
+    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
+}
+
+fn max(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, f64::max)
+}
+
+/// The samples of the approach: until first contact.
+pub fn approach_samples(run: &Run) -> &[Sample] {
+    let n = run
+        .samples
+        .iter()
+        .position(|s| s.touchdown_mode)
+        .unwrap_or(run.samples.len());
+    &run.samples[..n]
+}
+
+/// The summary of a run flown with `seed`.
+pub fn summarize(run: &Run, seed: u64) -> Summary {
+    let approach = approach_samples(run);
+    let err = |s: &Sample| s.error_m.length();
+    let gusts = run
+        .gusts
+        .iter()
+        .map(|g| {
+            let end_s = g.end_s() + GUST_SETTLE_S;
+            let window = || {
+                approach
+                    .iter()
+                    .filter(move |s| s.t_s >= g.start_s && s.t_s <= end_s)
+            };
+            GustSummary {
+                name: g.name.clone(),
+                start_s: g.start_s,
+                end_s,
+                max_error_m: max(window().map(err)),
+                rms_error_m: rms(window().map(err)),
+            }
+        })
+        .collect();
+    let mut max_axis = [0.0f64; 3];
+    for s in approach {
+        for (i, m) in max_axis.iter_mut().enumerate() {
+            *m = m.max(s.error_m[i].abs());
+        }
+    }
+    let tracking = TrackingSummary {
+        rms_error_m: rms(approach.iter().map(err)),
+        max_error_m: max(approach.iter().map(err)),
+        max_error_axis_m: max_axis,
+        gusts,
+    };
+    let observer = run.observer_gain.map(|gain| {
+        let e = |s: &Sample| (s.disturbance_n - s.disturbance_estimate_n).length();
+        ObserverSummary {
+            rms_error_n: rms(approach.iter().map(e)),
+            max_error_n: max(approach.iter().filter(|s| s.t_s >= 0.5).map(e)),
+            gain_per_s: gain,
+        }
+    });
+    let control = ControlSummary {
+        max_force_n: max(approach.iter().map(|s| s.force_applied_n.length())),
+        saturated_fraction: if approach.is_empty() {
+            0.0
+        } else {
+            approach.iter().filter(|s| s.saturated).count() as f64 / approach.len() as f64
+        },
+    };
+    let touchdown = run.touchdown.map(|t| {
+        let a = run
+            .after
+            .expect("a touchdown always has an after-touchdown record");
+        TouchdownSummary {
+            time_s: t.time_s,
+            position_error_m: t.position_error_m,
+            longitudinal_error_m: t.longitudinal_error_m,
+            lateral_error_m: t.lateral_error_m,
+            sink_rate_mps: t.sink_rate_mps,
+            relative_speed_mps: t.relative_speed_mps,
+            relative_roll_deg: t.relative_roll_deg,
+            relative_pitch_deg: t.relative_pitch_deg,
+            bounces: a.bounces,
+            slide_m: a.slide_m,
+            on_deck_at_end: a.on_deck_at_end,
+        }
+    });
+    Summary {
+        outcome: run.outcome,
+        reason: run.reason.clone(),
+        controller: run.controller.name().to_string(),
+        scenario: run.scenario_name.clone(),
+        seed,
+        sim_time_s: run.sim_time_s,
+        nominal_touchdown_s: run.nominal_touchdown_s,
+        touchdown,
+        tracking,
+        observer,
+        control,
+    }
+}
+
+/// A markdown table comparing summaries (one row per controller).
+pub fn comparison_table(summaries: &[Summary]) -> String {
+    let mut out = String::new();
+    let gust_names: Vec<String> = summaries
+        .first()
+        .map(|s| s.tracking.gusts.iter().map(|g| g.name.clone()).collect())
+        .unwrap_or_default();
+    out.push_str("| controller | outcome | touchdown error (m) | sink rate (m/s) | rel. speed (m/s) | RMS error (m) | max error (m) |");
+    for g in &gust_names {
+        out.push_str(&format!(" max error {g} (m) |"));
+    }
+    out.push_str(" observer RMS error (N) |\n|---|---|---|---|---|---|---|");
+    for _ in &gust_names {
+        out.push_str("---|");
+    }
+    out.push_str("---|\n");
+    let f = |v: Option<f64>, d: usize| v.map_or("–".to_string(), |v| format!("{v:.d$}"));
+    for s in summaries {
+        let td = s.touchdown.as_ref();
+        out.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {:.3} | {:.3} |",
+            s.controller,
+            s.outcome.name(),
+            f(td.map(|t| t.position_error_m), 3),
+            f(td.map(|t| t.sink_rate_mps), 3),
+            f(td.map(|t| t.relative_speed_mps), 3),
+            s.tracking.rms_error_m,
+            s.tracking.max_error_m
+        ));
+        for g in &s.tracking.gusts {
+            out.push_str(&format!(" {:.3} |", g.max_error_m));
+        }
+        out.push_str(&format!(
+            " {} |\n",
+            f(s.observer.as_ref().map(|o| o.rms_error_n), 2)
+        ));
+    }
+    out
+}

@@ -1,0 +1,245 @@
+//! Writers for `trajectory.csv` and `summary.json`. Every file is written to a temporary name in its folder and then
+//! renamed, so a reader never sees a half-written file.
+
+use crate::metrics::Summary;
+use crate::sim::Sample;
+use std::fmt::Write as _;
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Why an output could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The output folder could not be made or written.
+    #[error("cannot write to output folder {path}: {source}")]
+    Folder {
+        /// The folder.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
+    /// A file could not be written.
+    #[error("cannot write {path}: {source}")]
+    File {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: io::Error,
+    },
+}
+
+/// Makes the output folder (and its parents) and checks it can be written.
+pub fn prepare_dir(dir: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError::Folder {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let probe = dir.join(format!(".shipland-write-test-{}", std::process::id()));
+    std::fs::write(&probe, b"").map_err(|source| OutputError::Folder {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|source| OutputError::File {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+/// Appends `v` with exactly six decimals (fast, and the same bytes on every machine).
+pub fn push_fixed6(out: &mut String, v: f64) {
+    if !v.is_finite() || v.abs() >= 9.0e12 {
+        let _ = write!(out, "{v}");
+        return;
+    }
+    let scaled = (v * 1e6).round() as i64;
+    if scaled < 0 {
+        out.push('-');
+    }
+    let a = scaled.unsigned_abs();
+    let (int, frac) = (a / 1_000_000, a % 1_000_000);
+    let _ = write!(out, "{int}.{frac:06}");
+}
+
+/// Column names of `trajectory.csv`, with units.
+pub const CSV_COLUMNS: &[&str] = &[
+    "t_s",
+    "pos_x_m",
+    "pos_y_m",
+    "pos_z_m",
+    "vel_x_mps",
+    "vel_y_mps",
+    "vel_z_mps",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "ref_x_m",
+    "ref_y_m",
+    "ref_z_m",
+    "ref_vx_mps",
+    "ref_vy_mps",
+    "ref_vz_mps",
+    "err_x_m",
+    "err_y_m",
+    "err_z_m",
+    "err_norm_m",
+    "wind_x_mps",
+    "wind_y_mps",
+    "wind_z_mps",
+    "dist_x_n",
+    "dist_y_n",
+    "dist_z_n",
+    "dist_hat_x_n",
+    "dist_hat_y_n",
+    "dist_hat_z_n",
+    "fcmd_x_n",
+    "fcmd_y_n",
+    "fcmd_z_n",
+    "fapp_x_n",
+    "fapp_y_n",
+    "fapp_z_n",
+    "saturated",
+    "s_x_mps",
+    "s_y_mps",
+    "s_z_mps",
+    "deck_x_m",
+    "deck_y_m",
+    "deck_z_m",
+    "deck_roll_deg",
+    "deck_pitch_deg",
+    "deck_heave_m",
+    "gear_above_deck_m",
+    "phase",
+    "touchdown_mode",
+    "gear_on_deck",
+];
+
+/// The samples as CSV text: a header of names with units, one row per sample.
+pub fn trajectory_csv(samples: &[Sample]) -> String {
+    let mut out = String::with_capacity(64 + samples.len() * CSV_COLUMNS.len() * 12);
+    out.push_str(&CSV_COLUMNS.join(","));
+    out.push('\n');
+    for s in samples {
+        let mut first = true;
+        let mut num = |out: &mut String, v: f64| {
+            if !first {
+                out.push(',');
+            }
+            first = false;
+            push_fixed6(out, v);
+        };
+        num(&mut out, s.t_s);
+        for v in [
+            s.position_m,
+            s.velocity_mps,
+            s.attitude_deg,
+            s.ref_position_m,
+            s.ref_velocity_mps,
+        ] {
+            for i in 0..3 {
+                num(&mut out, v[i]);
+            }
+        }
+        for i in 0..3 {
+            num(&mut out, s.error_m[i]);
+        }
+        num(&mut out, s.error_m.length());
+        for v in [
+            s.wind_mps,
+            s.disturbance_n,
+            s.disturbance_estimate_n,
+            s.force_cmd_n,
+            s.force_applied_n,
+        ] {
+            for i in 0..3 {
+                num(&mut out, v[i]);
+            }
+        }
+        out.push_str(if s.saturated { ",1" } else { ",0" });
+        for v in [s.sliding_surface_mps, s.deck_target_m] {
+            for i in 0..3 {
+                out.push(',');
+                push_fixed6(&mut out, v[i]);
+            }
+        }
+        for v in [
+            s.deck_roll_deg,
+            s.deck_pitch_deg,
+            s.deck_heave_m,
+            s.gear_height_above_deck_m,
+        ] {
+            out.push(',');
+            push_fixed6(&mut out, v);
+        }
+        let _ = write!(
+            out,
+            ",{},{},{}",
+            s.phase, s.touchdown_mode as u8, s.gear_on_deck as u8
+        );
+        out.push('\n');
+    }
+    out
+}
+
+/// The summary as pretty JSON.
+pub fn summary_json(summary: &Summary) -> String {
+    let mut s = serde_json::to_string_pretty(summary).expect("a summary always serialises");
+    s.push('\n');
+    s
+}
+
+/// Writes `trajectory.csv` and `summary.json` into `dir` (which must exist).
+pub fn write_run(dir: &Path, samples: &[Sample], summary: &Summary) -> Result<(), OutputError> {
+    write_atomic(
+        &dir.join("trajectory.csv"),
+        trajectory_csv(samples).as_bytes(),
+    )?;
+    write_atomic(&dir.join("summary.json"), summary_json(summary).as_bytes())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed6_formats_like_the_standard_library() {
+        for v in [
+            0.0,
+            -0.0,
+            1.5,
+            -1.5,
+            123.4567891,
+            -0.0000004,
+            -0.0000006,
+            1e9 + 0.25,
+        ] {
+            let mut s = String::new();
+            push_fixed6(&mut s, v);
+            let std = format!("{v:.6}");
+            let std = if std == "-0.000000" {
+                "0.000000".to_string()
+            } else {
+                std
+            };
+            assert_eq!(s, std, "{v}");
+        }
+        let mut s = String::new();
+        push_fixed6(&mut s, f64::NAN);
+        assert_eq!(s, "NaN");
+    }
+}

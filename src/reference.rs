@@ -1,0 +1,298 @@
+//! The reference trajectory p_d, v_d, a_d: a straight glide slope in the ship's mean (translating) frame, then the
+//! Initial Touchdown Profile (ITP): a deceleration to a hover over the target and a descent that meets the deck at a
+//! gentle relative sink rate while following the deck's real heave, pitch and roll.
+//!
+//! All derivatives are exact (jets); the trajectory is C2-continuous everywhere:
+//! - glide, `0 ≤ t < T_g`: `r = r_0 + v_g t` relative to the deck target's mean position, `a = 0`;
+//! - deceleration, `T_g ≤ t < T_g + T_dec`: `v = v_g (1 − 3τ² + 2τ³)`, which ends at rest exactly at the hover point
+//!   when `v_g = (r_hover − r_0) / (T_g + T_dec/2)`, so the whole approach to the hover is one straight line;
+//! - descent: the gear's height above the target follows a quintic from `hover_height` (at rest) to 0 at the nominal
+//!   touchdown time (at `−touchdown_sink_rate`, zero acceleration), then goes on at that sink rate; meanwhile the
+//!   reference blends (quintic smoothstep) from the target's mean motion to its real motion.
+//!
+//! The reference is for the UAV's centre of mass, which sits `gear_height_m` above the gear's feet.
+
+use crate::jet::{Jet, Jet3, smoothstep5};
+use crate::scenario::Scenario;
+use crate::ship::ShipMotion;
+use glam::DVec3;
+
+/// Which part of the approach the reference is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Phase {
+    /// The straight glide slope.
+    Glide,
+    /// ITP part 1: deceleration to the hover.
+    Decel,
+    /// ITP part 2: descent onto the deck.
+    Descent,
+}
+
+impl Phase {
+    /// A small integer for logs: 0 glide, 1 decel, 2 descent.
+    pub fn index(self) -> u8 {
+        match self {
+            Phase::Glide => 0,
+            Phase::Decel => 1,
+            Phase::Descent => 2,
+        }
+    }
+}
+
+/// The reference at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefState {
+    /// Desired position, velocity and acceleration of the centre of mass (world frame).
+    pub jet: Jet3,
+    /// The approach phase.
+    pub phase: Phase,
+}
+
+/// Quintic Hermite polynomial on `[0, T]` meeting position, velocity and acceleration at both ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quintic {
+    c: [f64; 6],
+    duration_s: f64,
+}
+
+impl Quintic {
+    /// The quintic from `(p0, v0, a0)` to `(p1, v1, a1)` over `duration_s`.
+    pub fn new(p0: f64, v0: f64, a0: f64, p1: f64, v1: f64, a1: f64, duration_s: f64) -> Quintic {
+        let t = duration_s;
+        let (dp, vv0, vv1, aa0, aa1) = (p1 - p0, v0 * t, v1 * t, a0 * t * t, a1 * t * t);
+        let c3 = 10.0 * dp - 6.0 * vv0 - 4.0 * vv1 - 1.5 * aa0 + 0.5 * aa1;
+        let c4 = -15.0 * dp + 8.0 * vv0 + 7.0 * vv1 + 1.5 * aa0 - aa1;
+        let c5 = 6.0 * dp - 3.0 * vv0 - 3.0 * vv1 - 0.5 * aa0 + 0.5 * aa1;
+        Quintic {
+            c: [p0, vv0, 0.5 * aa0, c3, c4, c5],
+            duration_s,
+        }
+    }
+
+    /// Value and derivatives at time `t` from the start (0 ≤ t ≤ T).
+    pub fn at(&self, t: f64) -> Jet {
+        let tau = t / self.duration_s;
+        let c = &self.c;
+        let v = c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5]))));
+        let d =
+            c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5])));
+        let dd = 2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5]));
+        Jet {
+            v,
+            d: d / self.duration_s,
+            dd: dd / (self.duration_s * self.duration_s),
+        }
+    }
+}
+
+/// The reference trajectory of one scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Reference {
+    ship: ShipMotion,
+    r0_m: DVec3,
+    v_glide_mps: DVec3,
+    glide_s: f64,
+    decel_s: f64,
+    touchdown_s: f64,
+    hover_com_m: f64,
+    gear_height_m: f64,
+    sink_rate_mps: f64,
+    blend_s: f64,
+    descent: Quintic,
+}
+
+impl Reference {
+    /// The scenario's reference, flown relative to `ship`'s deck target.
+    pub fn new(s: &Scenario, ship: &ShipMotion) -> Reference {
+        let a = &s.approach;
+        let start = DVec3::from_array(a.start_m);
+        let gear_h = s.uav.gear_height_m;
+        let hover_com_m = gear_h + a.hover_height_m;
+        let r0_m = start - ship.target_mean(0.0).p;
+        let r_hover = DVec3::new(0.0, 0.0, hover_com_m);
+        let v_glide_mps = (r_hover - r0_m) / (a.glide_duration_s + a.decel_duration_s / 2.0);
+        let descent = Quintic::new(
+            a.hover_height_m,
+            0.0,
+            0.0,
+            0.0,
+            -a.touchdown_sink_rate_mps,
+            0.0,
+            a.descent_duration_s,
+        );
+        Reference {
+            ship: ship.clone(),
+            r0_m,
+            v_glide_mps,
+            glide_s: a.glide_duration_s,
+            decel_s: a.decel_duration_s,
+            touchdown_s: s.nominal_touchdown_s(),
+            hover_com_m,
+            gear_height_m: gear_h,
+            sink_rate_mps: a.touchdown_sink_rate_mps,
+            blend_s: a.deck_follow_blend_s,
+            descent,
+        }
+    }
+
+    /// End of the glide slope (start of the ITP).
+    pub fn glide_end_s(&self) -> f64 {
+        self.glide_s
+    }
+
+    /// Start of the descent.
+    pub fn descent_start_s(&self) -> f64 {
+        self.glide_s + self.decel_s
+    }
+
+    /// Nominal touchdown time.
+    pub fn touchdown_s(&self) -> f64 {
+        self.touchdown_s
+    }
+
+    /// Reference velocity along the glide slope, relative to the ship's mean frame.
+    pub fn glide_relative_velocity_mps(&self) -> DVec3 {
+        self.v_glide_mps
+    }
+
+    /// The reference relative to the deck target's mean position, before deck following.
+    fn relative(&self, t: f64) -> (Jet3, Phase) {
+        if t < self.glide_s {
+            let p = self.r0_m + self.v_glide_mps * t;
+            return (
+                Jet3 {
+                    p,
+                    v: self.v_glide_mps,
+                    a: DVec3::ZERO,
+                },
+                Phase::Glide,
+            );
+        }
+        let t_c = self.glide_s + self.decel_s;
+        if t < t_c {
+            let tau = (t - self.glide_s) / self.decel_s;
+            let (t2, t3) = (tau * tau, tau * tau * tau);
+            let gate = self.r0_m + self.v_glide_mps * self.glide_s;
+            let p = gate + self.v_glide_mps * self.decel_s * (tau - t3 + 0.5 * t3 * tau);
+            let v = self.v_glide_mps * (1.0 - 3.0 * t2 + 2.0 * t3);
+            let a = self.v_glide_mps * (-6.0 * tau + 6.0 * t2) / self.decel_s;
+            return (Jet3 { p, v, a }, Phase::Decel);
+        }
+        let h = if t < self.touchdown_s {
+            self.descent.at(t - t_c)
+        } else {
+            Jet::new(
+                -self.sink_rate_mps * (t - self.touchdown_s),
+                -self.sink_rate_mps,
+                0.0,
+            )
+        };
+        let z = Jet::new(h.v + self.gear_height_m, h.d, h.dd);
+        (
+            Jet3::from_axes(Jet::constant(0.0), Jet::constant(0.0), z),
+            Phase::Descent,
+        )
+    }
+
+    /// p_d, v_d, a_d of the centre of mass at time `t` (world frame).
+    pub fn at(&self, t: f64) -> RefState {
+        let (rel, phase) = self.relative(t);
+        let mean = self.ship.target_mean(t);
+        let mut jet = mean + rel;
+        if phase == Phase::Descent {
+            let w = smoothstep5(t, self.descent_start_s(), self.blend_s);
+            if w.v > 0.0 {
+                let deck = self.ship.state(t).target - mean;
+                jet = jet + deck.scaled_by(w);
+            }
+        }
+        RefState { jet, phase }
+    }
+
+    /// Height of the centre of mass above the target at the hover.
+    pub fn hover_com_height_m(&self) -> f64 {
+        self.hover_com_m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper() -> (Scenario, Reference) {
+        let s = Scenario::paper();
+        let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
+        let r = Reference::new(&s, &ship);
+        (s, r)
+    }
+
+    #[test]
+    fn quintic_meets_its_boundary_conditions() {
+        let q = Quintic::new(1.0, 2.0, 3.0, -4.0, 0.5, -1.0, 2.5);
+        let a = q.at(0.0);
+        let b = q.at(2.5);
+        for (x, y) in [
+            (a.v, 1.0),
+            (a.d, 2.0),
+            (a.dd, 3.0),
+            (b.v, -4.0),
+            (b.d, 0.5),
+            (b.dd, -1.0),
+        ] {
+            assert!((x - y).abs() < 1e-9, "{x} vs {y}");
+        }
+    }
+
+    #[test]
+    fn starts_at_the_start_point_and_ends_on_the_deck() {
+        let (s, r) = paper();
+        let p0 = r.at(0.0).jet.p;
+        assert!(
+            (p0 - DVec3::from_array(s.approach.start_m)).length() < 1e-9,
+            "{p0}"
+        );
+        let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
+        let td = r.at(s.nominal_touchdown_s());
+        let deck = ship.state(s.nominal_touchdown_s()).target;
+        assert!((td.jet.p - deck.p - DVec3::Z * s.uav.gear_height_m).length() < 1e-9);
+        // relative sink rate at the deck is the scenario's
+        let rel_vz = td.jet.v.z - deck.v.z;
+        assert!(
+            (rel_vz + s.approach.touchdown_sink_rate_mps).abs() < 1e-9,
+            "{rel_vz}"
+        );
+    }
+
+    #[test]
+    fn derivatives_match_numerical_everywhere_and_are_continuous() {
+        let (s, r) = paper();
+        let h = 1e-5;
+        let mut t = 0.01;
+        while t < s.nominal_touchdown_s() + 2.0 {
+            let j = r.at(t).jet;
+            let vp = (r.at(t + h).jet.p - r.at(t - h).jet.p) / (2.0 * h);
+            let ap = (r.at(t + h).jet.v - r.at(t - h).jet.v) / (2.0 * h);
+            assert!((j.v - vp).length() < 1e-5, "t={t}: v {} vs {}", j.v, vp);
+            assert!((j.a - ap).length() < 1e-4, "t={t}: a {} vs {}", j.a, ap);
+            t += 0.137;
+        }
+        // C2 across the phase boundaries
+        for tb in [r.glide_end_s(), r.descent_start_s(), r.touchdown_s()] {
+            let (a, b) = (r.at(tb - 1e-9).jet, r.at(tb + 1e-9).jet);
+            assert!(
+                (a.p - b.p).length() < 1e-6
+                    && (a.v - b.v).length() < 1e-6
+                    && (a.a - b.a).length() < 1e-5,
+                "at {tb}"
+            );
+        }
+    }
+
+    #[test]
+    fn both_gusts_hit_on_the_glide_slope() {
+        let (s, r) = paper();
+        for g in &s.wind.gusts {
+            assert_eq!(r.at(g.start_s).phase, Phase::Glide);
+        }
+    }
+}

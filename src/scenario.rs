@@ -1,0 +1,898 @@
+//! Scenario files: the TOML schema, its validation with key paths, and the built-in presets.
+//!
+//! A scenario is parsed with serde (`deny_unknown_fields` everywhere, so a typo is an error, not a silently ignored
+//! key), then every number is validated: finite, in range, positive where it must be. An error names the file, the
+//! key path (`wind.gusts[1].peak_mps`), the value and what is allowed.
+//!
+//! Units are in the key names (`mass_kg`, `period_s`, `phase_deg`). Frames: the world frame is Earth-fixed, z up, x
+//! along the ship's course; vectors given in the body frame say so (`drag_area_m2` is per body axis).
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The paper's scenario, embedded in the binary (`--preset paper`).
+pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
+
+/// Names of the built-in presets, in the order `--help` lists them.
+pub const PRESET_NAMES: &[&str] = &["paper"];
+
+/// One problem found in a scenario: where it is and what is allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldError {
+    /// Key path, such as `wind.gusts[1].peak_mps[2]`.
+    pub path: String,
+    /// The offending value as written.
+    pub value: String,
+    /// What is allowed, such as `a finite number > 0`.
+    pub allowed: String,
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "`{}` = {}: must be {}",
+            self.path, self.value, self.allowed
+        )
+    }
+}
+
+/// Why a scenario could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The file could not be read.
+    #[error("cannot read scenario file {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The TOML is malformed, has an unknown key, or a value of the wrong type.
+    #[error("scenario file {origin}: {message}")]
+    Parse {
+        /// The file, or `preset NAME`.
+        origin: String,
+        /// The parser's message (it names the line and the key).
+        message: String,
+    },
+    /// Values out of their allowed ranges.
+    #[error("scenario file {origin}: {}", errors.iter().map(|e| e.to_string()).collect::<Vec<_>>().join("; "))]
+    Invalid {
+        /// The file, or `preset NAME`.
+        origin: String,
+        /// Every problem found.
+        errors: Vec<FieldError>,
+    },
+    /// No preset of that name.
+    #[error("unknown preset `{name}`: the built-in presets are {}", PRESET_NAMES.join(", "))]
+    UnknownPreset {
+        /// The name asked for.
+        name: String,
+    },
+}
+
+/// A 3-vector written either as one number (the same on every axis) or as `[x, y, z]`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Axes3 {
+    /// The same value on x, y and z.
+    Same(f64),
+    /// One value per axis.
+    PerAxis([f64; 3]),
+}
+
+impl Axes3 {
+    /// The three components.
+    pub fn to_array(self) -> [f64; 3] {
+        match self {
+            Axes3::Same(v) => [v; 3],
+            Axes3::PerAxis(a) => a,
+        }
+    }
+}
+
+/// The whole scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A human name for the scenario.
+    #[serde(default)]
+    pub name: String,
+    /// Rates, end time, seed and physical constants.
+    pub simulation: SimulationConfig,
+    /// The vehicle.
+    pub uav: UavConfig,
+    /// The ship and its motion.
+    pub ship: ShipConfig,
+    /// The reference approach: glide slope and Initial Touchdown Profile.
+    pub approach: ApproachConfig,
+    /// The controller and its gains.
+    pub controller: ControllerConfig,
+    /// Steady wind and discrete gusts.
+    #[serde(default)]
+    pub wind: WindConfig,
+    /// Touchdown limits that decide the outcome.
+    #[serde(default)]
+    pub touchdown: TouchdownConfig,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationConfig {
+    /// Physics (rapier) step rate.
+    pub physics_rate_hz: f64,
+    /// Controller update rate; the physics rate must be a whole multiple of it.
+    pub control_rate_hz: f64,
+    /// Rate of the rows in `trajectory.csv`.
+    #[serde(default = "default_log_rate")]
+    pub log_rate_hz: f64,
+    /// The run stops with `timeout` if no touchdown has happened by then.
+    pub end_time_s: f64,
+    /// How long the run goes on after first contact (bounces, slide).
+    #[serde(default = "default_post_touchdown")]
+    pub post_touchdown_s: f64,
+    /// Seed of every random process in the run.
+    #[serde(default)]
+    pub seed: u64,
+    /// Standard gravity.
+    #[serde(default = "default_gravity")]
+    pub gravity_mps2: f64,
+    /// Air density.
+    #[serde(default = "default_rho")]
+    pub air_density_kgpm3: f64,
+    /// A tracking error beyond this ends the run as `diverged`.
+    #[serde(default = "default_divergence")]
+    pub divergence_error_m: f64,
+}
+
+fn default_log_rate() -> f64 {
+    100.0
+}
+fn default_post_touchdown() -> f64 {
+    3.0
+}
+fn default_gravity() -> f64 {
+    9.80665
+}
+fn default_rho() -> f64 {
+    1.225
+}
+fn default_divergence() -> f64 {
+    50.0
+}
+
+/// `[uav]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UavConfig {
+    /// Total mass.
+    pub mass_kg: f64,
+    /// Principal moments of inertia about the body x, y, z axes.
+    pub inertia_kgm2: [f64; 3],
+    /// Drag coefficient times reference area, per body axis (x forward, y left, z up).
+    pub drag_area_m2: [f64; 3],
+    /// Largest control force the propulsion can make (norm).
+    pub max_control_force_n: f64,
+    /// Time constant of the first-order actuator lag.
+    pub actuator_time_constant_s: f64,
+    /// Half extents of the fuselage box.
+    pub body_half_extents_m: [f64; 3],
+    /// Distance between the left and right gear feet.
+    pub gear_track_m: f64,
+    /// Distance between the front and rear gear feet.
+    pub gear_wheelbase_m: f64,
+    /// Height of the centre of mass above the gear's feet when resting on a flat deck.
+    pub gear_height_m: f64,
+    /// Radius of each gear foot.
+    #[serde(default = "default_foot_radius")]
+    pub gear_foot_radius_m: f64,
+    /// Natural frequency of the attitude PD loop.
+    #[serde(default = "default_att_wn")]
+    pub attitude_natural_frequency_radps: f64,
+    /// Damping ratio of the attitude PD loop.
+    #[serde(default = "default_att_zeta")]
+    pub attitude_damping_ratio: f64,
+    /// Thrust left after first contact, as a fraction of the weight (0 cuts it; the weight presses the gear down).
+    #[serde(default)]
+    pub touchdown_thrust_fraction: f64,
+}
+
+fn default_foot_radius() -> f64 {
+    0.05
+}
+fn default_att_wn() -> f64 {
+    8.0
+}
+fn default_att_zeta() -> f64 {
+    0.9
+}
+
+/// One sinusoid of a motion: `amplitude · sin(2π t / period + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidM {
+    /// Amplitude in metres.
+    pub amplitude_m: f64,
+    /// Period.
+    pub period_s: f64,
+    /// Phase at t = 0.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// One sinusoid of an angle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidDeg {
+    /// Amplitude in degrees.
+    pub amplitude_deg: f64,
+    /// Period.
+    pub period_s: f64,
+    /// Phase at t = 0.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// `[ship.motion]`: heave, pitch and roll as sums of sinusoids.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipMotionConfig {
+    /// Heave of the ship's reference point (up positive).
+    #[serde(default)]
+    pub heave: Vec<SinusoidM>,
+    /// Pitch about the ship's y axis (right-handed, so positive is bow down).
+    #[serde(default)]
+    pub pitch: Vec<SinusoidDeg>,
+    /// Roll about the ship's x axis (right-handed with y to port, so positive is starboard side down).
+    #[serde(default)]
+    pub roll: Vec<SinusoidDeg>,
+}
+
+/// `[ship]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipConfig {
+    /// Forward speed over the ground.
+    pub speed_mps: f64,
+    /// Course, degrees from the world x axis towards y.
+    #[serde(default)]
+    pub heading_deg: f64,
+    /// Length of the hull.
+    pub length_m: f64,
+    /// Beam of the hull.
+    pub beam_m: f64,
+    /// Height of the flight deck above the sea surface.
+    pub freeboard_m: f64,
+    /// Depth of the hull below the sea surface.
+    pub draft_m: f64,
+    /// Length of the flight deck, from the stern forward.
+    pub deck_length_m: f64,
+    /// Hangar: length, width and height above the deck.
+    pub hangar_size_m: [f64; 3],
+    /// Superstructure forward of the hangar: length, width and height above the deck.
+    pub superstructure_size_m: [f64; 3],
+    /// The landing target on the deck, in the ship frame, measured from the stern along x and from the centreline
+    /// along y: `[distance_forward_of_stern, lateral]`.
+    pub target_from_stern_m: [f64; 2],
+    /// Heave, pitch and roll.
+    #[serde(default)]
+    pub motion: ShipMotionConfig,
+}
+
+/// `[approach]`: the reference trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ApproachConfig {
+    /// Where the UAV is at t = 0 (world frame).
+    pub start_m: [f64; 3],
+    /// Duration of the straight glide slope at constant relative velocity.
+    pub glide_duration_s: f64,
+    /// First part of the ITP: deceleration to a hover over the target.
+    pub decel_duration_s: f64,
+    /// Second part of the ITP: vertical descent onto the deck.
+    pub descent_duration_s: f64,
+    /// Height of the gear above the target at the hover that ends the deceleration.
+    pub hover_height_m: f64,
+    /// Sink rate relative to the deck at which the reference meets it.
+    pub touchdown_sink_rate_mps: f64,
+    /// How long the reference takes to blend from the deck's mean motion to its real heave, pitch and roll.
+    pub deck_follow_blend_s: f64,
+}
+
+/// Which control law flies the approach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum ControllerKind {
+    /// Sliding-mode law with the nonlinear disturbance observer (the paper's controller).
+    #[serde(rename = "smc-dob")]
+    SmcDob,
+    /// The same law without compensation (F̂d = 0).
+    #[serde(rename = "smc")]
+    Smc,
+    /// Cascaded PID with integral action, the practitioner's baseline.
+    #[serde(rename = "pid")]
+    Pid,
+}
+
+impl ControllerKind {
+    /// All kinds, in the order reports list them.
+    pub const ALL: [ControllerKind; 3] = [
+        ControllerKind::SmcDob,
+        ControllerKind::Smc,
+        ControllerKind::Pid,
+    ];
+
+    /// The name used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::SmcDob => "smc-dob",
+            ControllerKind::Smc => "smc",
+            ControllerKind::Pid => "pid",
+        }
+    }
+
+    /// Parses a command-line name.
+    pub fn from_name(s: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == s)
+    }
+}
+
+impl fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// `[controller.pid]`: gains of the cascaded PID baseline.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PidConfig {
+    /// Outer loop: position error to velocity command (1/s).
+    pub kp_pos: Axes3,
+    /// Inner loop: velocity error to acceleration (1/s).
+    pub kp_vel: Axes3,
+    /// Inner loop integral gain (1/s²).
+    pub ki_vel: Axes3,
+    /// Anti-windup clamp on the integral's acceleration contribution.
+    pub integral_limit_mps2: f64,
+}
+
+impl Default for PidConfig {
+    fn default() -> Self {
+        PidConfig {
+            kp_pos: Axes3::Same(0.8),
+            kp_vel: Axes3::Same(5.0),
+            ki_vel: Axes3::Same(2.0),
+            integral_limit_mps2: 5.0,
+        }
+    }
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConfig {
+    /// `smc-dob`, `smc` or `pid`.
+    pub kind: ControllerKind,
+    /// Sliding-surface gain K_p (1/s), s = e_v + K_p e_p.
+    pub kp: Axes3,
+    /// Damping gain K_d (1/s).
+    pub kd: Axes3,
+    /// Bandwidth L of the disturbance observer (1/s).
+    pub observer_gain: f64,
+    /// The PID baseline's gains.
+    #[serde(default)]
+    pub pid: PidConfig,
+}
+
+/// One 1-cosine discrete gust (MIL-F-8785C form, in time): rise, hold, mirrored decay.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustConfig {
+    /// Label shown in plots and summaries.
+    pub name: String,
+    /// Onset time.
+    pub start_s: f64,
+    /// Peak wind velocity vector (world frame).
+    pub peak_mps: [f64; 3],
+    /// Rise time, `(1 − cos(π t / T_rise)) / 2`.
+    pub rise_s: f64,
+    /// Time at the peak.
+    pub hold_s: f64,
+    /// Decay time (mirrored rise).
+    pub decay_s: f64,
+}
+
+/// `[wind]`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindConfig {
+    /// Steady wind velocity (world frame; the air moves this way: a wind from ahead of a ship on +x is `[-5, 0, 0]`).
+    #[serde(default)]
+    pub steady_mps: [f64; 3],
+    /// Discrete gusts.
+    #[serde(default)]
+    pub gusts: Vec<GustConfig>,
+}
+
+/// `[touchdown]`: limits that decide the outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TouchdownConfig {
+    /// Relative sink rate above which the landing is `hard_landing`.
+    pub max_sink_rate_mps: f64,
+}
+
+impl Default for TouchdownConfig {
+    fn default() -> Self {
+        TouchdownConfig {
+            max_sink_rate_mps: 3.0,
+        }
+    }
+}
+
+/// Collects field errors while walking a scenario.
+struct Checker {
+    errors: Vec<FieldError>,
+}
+
+impl Checker {
+    fn push(&mut self, path: &str, value: f64, allowed: &str) {
+        self.errors.push(FieldError {
+            path: path.to_string(),
+            value: fmt_value(value),
+            allowed: allowed.to_string(),
+        });
+    }
+    fn finite(&mut self, path: &str, v: f64) -> bool {
+        if !v.is_finite() {
+            self.push(path, v, "a finite number");
+            false
+        } else {
+            true
+        }
+    }
+    fn range(&mut self, path: &str, v: f64, lo: f64, hi: f64) {
+        if !(v.is_finite() && v >= lo && v <= hi) {
+            self.push(
+                path,
+                v,
+                &format!("a finite number in [{}, {}]", fmt_value(lo), fmt_value(hi)),
+            );
+        }
+    }
+    fn positive(&mut self, path: &str, v: f64, hi: f64) {
+        if !(v.is_finite() && v > 0.0 && v <= hi) {
+            self.push(
+                path,
+                v,
+                &format!("a finite number > 0 and <= {}", fmt_value(hi)),
+            );
+        }
+    }
+    fn vec3(&mut self, path: &str, v: [f64; 3], lo: f64, hi: f64) {
+        for (i, x) in v.iter().enumerate() {
+            self.range(&format!("{path}[{i}]"), *x, lo, hi);
+        }
+    }
+    fn vec3_positive(&mut self, path: &str, v: [f64; 3], hi: f64) {
+        for (i, x) in v.iter().enumerate() {
+            self.positive(&format!("{path}[{i}]"), *x, hi);
+        }
+    }
+    fn axes_positive(&mut self, path: &str, v: Axes3, hi: f64) {
+        match v {
+            Axes3::Same(x) => self.positive(path, x, hi),
+            Axes3::PerAxis(a) => self.vec3_positive(path, a, hi),
+        }
+    }
+    fn axes_nonneg(&mut self, path: &str, v: Axes3, hi: f64) {
+        match v {
+            Axes3::Same(x) => self.range(path, x, 0.0, hi),
+            Axes3::PerAxis(a) => self.vec3(path, a, 0.0, hi),
+        }
+    }
+}
+
+fn fmt_value(v: f64) -> String {
+    if v.is_nan() {
+        "NaN".to_string()
+    } else {
+        format!("{v}")
+    }
+}
+
+impl Scenario {
+    /// Parses and validates scenario text. `origin` names the file (or preset) in messages.
+    pub fn from_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+            origin: origin.to_string(),
+            message: e.to_string().trim().to_string(),
+        })?;
+        scenario
+            .validate()
+            .map_err(|errors| ScenarioError::Invalid {
+                origin: origin.to_string(),
+                errors,
+            })?;
+        Ok(scenario)
+    }
+
+    /// Reads, parses and validates a scenario file.
+    pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Scenario::from_toml_str(&text, &path.display().to_string())
+    }
+
+    /// A built-in preset by name.
+    pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
+        match name {
+            "paper" => Scenario::from_toml_str(PAPER_TOML, "preset paper (scenarios/paper.toml)"),
+            _ => Err(ScenarioError::UnknownPreset {
+                name: name.to_string(),
+            }),
+        }
+    }
+
+    /// The paper's scenario.
+    pub fn paper() -> Scenario {
+        Scenario::preset("paper").expect("the embedded paper preset is valid")
+    }
+
+    /// Serialises the scenario back to TOML.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string_pretty(self).expect("a scenario always serialises")
+    }
+
+    /// Nominal touchdown time: glide + deceleration + descent.
+    pub fn nominal_touchdown_s(&self) -> f64 {
+        self.approach.glide_duration_s
+            + self.approach.decel_duration_s
+            + self.approach.descent_duration_s
+    }
+
+    /// Physics steps per control update.
+    pub fn steps_per_control(&self) -> usize {
+        (self.simulation.physics_rate_hz / self.simulation.control_rate_hz)
+            .round()
+            .max(1.0) as usize
+    }
+
+    /// Checks every number; returns all problems found.
+    pub fn validate(&self) -> Result<(), Vec<FieldError>> {
+        let mut c = Checker { errors: Vec::new() };
+        let s = &self.simulation;
+        c.range(
+            "simulation.physics_rate_hz",
+            s.physics_rate_hz,
+            50.0,
+            20000.0,
+        );
+        c.range(
+            "simulation.control_rate_hz",
+            s.control_rate_hz,
+            10.0,
+            20000.0,
+        );
+        if c.errors.is_empty() {
+            let ratio = s.physics_rate_hz / s.control_rate_hz;
+            if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 {
+                c.errors.push(FieldError {
+                    path: "simulation.control_rate_hz".into(),
+                    value: fmt_value(s.control_rate_hz),
+                    allowed: format!(
+                        "a whole divisor of simulation.physics_rate_hz ({})",
+                        fmt_value(s.physics_rate_hz)
+                    ),
+                });
+            }
+        }
+        c.range("simulation.log_rate_hz", s.log_rate_hz, 1.0, 10000.0);
+        c.range("simulation.end_time_s", s.end_time_s, 1.0, 3600.0);
+        c.range("simulation.post_touchdown_s", s.post_touchdown_s, 0.0, 60.0);
+        c.range("simulation.gravity_mps2", s.gravity_mps2, 0.0, 30.0);
+        c.range(
+            "simulation.air_density_kgpm3",
+            s.air_density_kgpm3,
+            0.0,
+            2.0,
+        );
+        c.positive("simulation.divergence_error_m", s.divergence_error_m, 1e4);
+
+        let u = &self.uav;
+        c.positive("uav.mass_kg", u.mass_kg, 10000.0);
+        c.vec3_positive("uav.inertia_kgm2", u.inertia_kgm2, 1e5);
+        c.vec3("uav.drag_area_m2", u.drag_area_m2, 0.0, 100.0);
+        c.positive("uav.max_control_force_n", u.max_control_force_n, 1e7);
+        c.range(
+            "uav.actuator_time_constant_s",
+            u.actuator_time_constant_s,
+            0.0,
+            2.0,
+        );
+        c.vec3_positive("uav.body_half_extents_m", u.body_half_extents_m, 20.0);
+        c.positive("uav.gear_track_m", u.gear_track_m, 40.0);
+        c.positive("uav.gear_wheelbase_m", u.gear_wheelbase_m, 40.0);
+        c.positive("uav.gear_height_m", u.gear_height_m, 20.0);
+        c.positive("uav.gear_foot_radius_m", u.gear_foot_radius_m, 1.0);
+        c.positive(
+            "uav.attitude_natural_frequency_radps",
+            u.attitude_natural_frequency_radps,
+            200.0,
+        );
+        c.positive("uav.attitude_damping_ratio", u.attitude_damping_ratio, 10.0);
+        c.range(
+            "uav.touchdown_thrust_fraction",
+            u.touchdown_thrust_fraction,
+            -1.0,
+            1.0,
+        );
+        if u.gear_height_m.is_finite()
+            && u.body_half_extents_m[2].is_finite()
+            && u.gear_height_m <= u.body_half_extents_m[2] + u.gear_foot_radius_m
+        {
+            c.errors.push(FieldError {
+                path: "uav.gear_height_m".into(),
+                value: fmt_value(u.gear_height_m),
+                allowed: format!(
+                    "greater than uav.body_half_extents_m[2] + uav.gear_foot_radius_m ({}), so the gear reaches below \
+                     the fuselage",
+                    fmt_value(u.body_half_extents_m[2] + u.gear_foot_radius_m)
+                ),
+            });
+        }
+        if u.mass_kg.is_finite() && u.max_control_force_n.is_finite() && u.mass_kg > 0.0 {
+            let weight = u.mass_kg * s.gravity_mps2;
+            if u.max_control_force_n <= 1.1 * weight {
+                c.errors.push(FieldError {
+                    path: "uav.max_control_force_n".into(),
+                    value: fmt_value(u.max_control_force_n),
+                    allowed: format!(
+                        "more than 1.1 × the weight ({:.1} N), or the UAV cannot hover with margin",
+                        weight
+                    ),
+                });
+            }
+        }
+
+        let sh = &self.ship;
+        c.range("ship.speed_mps", sh.speed_mps, 0.0, 30.0);
+        c.range("ship.heading_deg", sh.heading_deg, -360.0, 360.0);
+        c.range("ship.length_m", sh.length_m, 10.0, 400.0);
+        c.range("ship.beam_m", sh.beam_m, 2.0, 80.0);
+        c.range("ship.freeboard_m", sh.freeboard_m, 0.5, 40.0);
+        c.range("ship.draft_m", sh.draft_m, 0.5, 30.0);
+        c.range(
+            "ship.deck_length_m",
+            sh.deck_length_m,
+            2.0,
+            sh.length_m.max(2.0) * 0.8,
+        );
+        c.vec3_positive("ship.hangar_size_m", sh.hangar_size_m, 400.0);
+        c.vec3_positive(
+            "ship.superstructure_size_m",
+            sh.superstructure_size_m,
+            400.0,
+        );
+        c.range(
+            "ship.target_from_stern_m[0]",
+            sh.target_from_stern_m[0],
+            0.5,
+            sh.deck_length_m.max(0.5) - 0.5,
+        );
+        c.range(
+            "ship.target_from_stern_m[1]",
+            sh.target_from_stern_m[1],
+            -sh.beam_m / 2.0 + 0.5,
+            sh.beam_m / 2.0 - 0.5,
+        );
+        if sh.deck_length_m.is_finite()
+            && sh.length_m.is_finite()
+            && sh.deck_length_m + sh.hangar_size_m[0] + sh.superstructure_size_m[0] > sh.length_m
+        {
+            c.errors.push(FieldError {
+                path: "ship.superstructure_size_m[0]".into(),
+                value: fmt_value(sh.superstructure_size_m[0]),
+                allowed: format!(
+                    "such that deck + hangar + superstructure lengths fit in ship.length_m ({})",
+                    fmt_value(sh.length_m)
+                ),
+            });
+        }
+        for (name, beam) in [
+            ("hangar_size_m", sh.hangar_size_m[1]),
+            ("superstructure_size_m", sh.superstructure_size_m[1]),
+        ] {
+            if beam.is_finite() && sh.beam_m.is_finite() && beam > sh.beam_m {
+                c.errors.push(FieldError {
+                    path: format!("ship.{name}[1]"),
+                    value: fmt_value(beam),
+                    allowed: format!("at most ship.beam_m ({})", fmt_value(sh.beam_m)),
+                });
+            }
+        }
+        for (i, h) in sh.motion.heave.iter().enumerate() {
+            c.range(
+                &format!("ship.motion.heave[{i}].amplitude_m"),
+                h.amplitude_m,
+                0.0,
+                20.0,
+            );
+            c.range(
+                &format!("ship.motion.heave[{i}].period_s"),
+                h.period_s,
+                0.5,
+                120.0,
+            );
+            c.finite(&format!("ship.motion.heave[{i}].phase_deg"), h.phase_deg);
+        }
+        for (axis, list, max) in [
+            ("pitch", &sh.motion.pitch, 15.0),
+            ("roll", &sh.motion.roll, 30.0),
+        ] {
+            for (i, h) in list.iter().enumerate() {
+                c.range(
+                    &format!("ship.motion.{axis}[{i}].amplitude_deg"),
+                    h.amplitude_deg,
+                    0.0,
+                    max,
+                );
+                c.range(
+                    &format!("ship.motion.{axis}[{i}].period_s"),
+                    h.period_s,
+                    0.5,
+                    120.0,
+                );
+                c.finite(&format!("ship.motion.{axis}[{i}].phase_deg"), h.phase_deg);
+            }
+        }
+
+        let a = &self.approach;
+        c.vec3("approach.start_m", a.start_m, -50000.0, 50000.0);
+        if a.start_m[2].is_finite() && a.start_m[2] <= 5.0 {
+            c.push(
+                "approach.start_m[2]",
+                a.start_m[2],
+                "above 5 m (the start must be in the air above the deck height)",
+            );
+        }
+        c.range("approach.glide_duration_s", a.glide_duration_s, 1.0, 1000.0);
+        c.range("approach.decel_duration_s", a.decel_duration_s, 0.5, 200.0);
+        c.range(
+            "approach.descent_duration_s",
+            a.descent_duration_s,
+            0.5,
+            200.0,
+        );
+        c.range("approach.hover_height_m", a.hover_height_m, 0.5, 100.0);
+        c.range(
+            "approach.touchdown_sink_rate_mps",
+            a.touchdown_sink_rate_mps,
+            0.05,
+            5.0,
+        );
+        c.range(
+            "approach.deck_follow_blend_s",
+            a.deck_follow_blend_s,
+            0.1,
+            a.descent_duration_s.max(0.1),
+        );
+        if self.nominal_touchdown_s().is_finite()
+            && s.end_time_s.is_finite()
+            && s.end_time_s < self.nominal_touchdown_s() + 1.0
+        {
+            c.push(
+                "simulation.end_time_s",
+                s.end_time_s,
+                &format!(
+                    "at least the nominal touchdown time + 1 s ({:.1} s)",
+                    self.nominal_touchdown_s() + 1.0
+                ),
+            );
+        }
+
+        let k = &self.controller;
+        c.axes_positive("controller.kp", k.kp, 100.0);
+        c.axes_positive("controller.kd", k.kd, 100.0);
+        c.positive("controller.observer_gain", k.observer_gain, 1000.0);
+        if k.observer_gain.is_finite()
+            && s.control_rate_hz.is_finite()
+            && k.observer_gain > 0.5 * s.control_rate_hz
+        {
+            c.push(
+                "controller.observer_gain",
+                k.observer_gain,
+                &format!(
+                    "at most half the control rate ({} 1/s) for a well-posed discrete observer",
+                    0.5 * s.control_rate_hz
+                ),
+            );
+        }
+        c.axes_positive("controller.pid.kp_pos", k.pid.kp_pos, 100.0);
+        c.axes_positive("controller.pid.kp_vel", k.pid.kp_vel, 100.0);
+        c.axes_nonneg("controller.pid.ki_vel", k.pid.ki_vel, 100.0);
+        c.positive(
+            "controller.pid.integral_limit_mps2",
+            k.pid.integral_limit_mps2,
+            100.0,
+        );
+
+        c.vec3("wind.steady_mps", self.wind.steady_mps, -60.0, 60.0);
+        for (i, g) in self.wind.gusts.iter().enumerate() {
+            c.range(&format!("wind.gusts[{i}].start_s"), g.start_s, 0.0, 3600.0);
+            c.vec3(
+                &format!("wind.gusts[{i}].peak_mps"),
+                g.peak_mps,
+                -60.0,
+                60.0,
+            );
+            c.positive(&format!("wind.gusts[{i}].rise_s"), g.rise_s, 600.0);
+            c.range(&format!("wind.gusts[{i}].hold_s"), g.hold_s, 0.0, 600.0);
+            c.positive(&format!("wind.gusts[{i}].decay_s"), g.decay_s, 600.0);
+        }
+        c.positive(
+            "touchdown.max_sink_rate_mps",
+            self.touchdown.max_sink_rate_mps,
+            20.0,
+        );
+
+        if c.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(c.errors)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_preset_is_valid_and_round_trips() {
+        let s = Scenario::paper();
+        assert_eq!(s.approach.start_m, [-1500.0, -250.0, 112.0]);
+        assert_eq!(s.wind.gusts.len(), 2);
+        let again = Scenario::from_toml_str(&s.to_toml_string(), "round trip").unwrap();
+        assert_eq!(s, again);
+    }
+
+    #[test]
+    fn errors_name_the_key_path_value_and_range() {
+        let text = PAPER_TOML.replace(
+            "peak_mps = [-6.0, -10.0, 3.0]",
+            "peak_mps = [-6.0, -10.0, 300.0]",
+        );
+        assert_ne!(text, PAPER_TOML);
+        let err = Scenario::from_toml_str(&text, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("x.toml"), "{err}");
+        assert!(err.contains("`wind.gusts[1].peak_mps[2]` = 300"), "{err}");
+        assert!(err.contains("[-60, 60]"), "{err}");
+    }
+
+    #[test]
+    fn unknown_keys_are_errors() {
+        let text = format!("{PAPER_TOML}\n[simulation_typo]\nx = 1\n");
+        let err = Scenario::from_toml_str(&text, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("simulation_typo"), "{err}");
+    }
+
+    #[test]
+    fn nan_gain_is_rejected() {
+        let text = PAPER_TOML.replace("observer_gain = 20.0", "observer_gain = nan");
+        assert_ne!(text, PAPER_TOML);
+        let err = Scenario::from_toml_str(&text, "x.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("`controller.observer_gain` = NaN"), "{err}");
+    }
+}

@@ -1,0 +1,708 @@
+//! The fixed-step loop of one landing: ship motion into the world, wind into drag, reference into the controller,
+//! actuator into forces, rapier's step, contacts into touchdown detection and a named outcome.
+//!
+//! Each physics step (1 kHz by default): the actuator lag advances, the wind models advance and give the drag force,
+//! the attitude loop gives a torque, the ship's next kinematic pose is set, and rapier steps. Every
+//! `physics_rate / control_rate` steps the controller runs (zero-order hold). Every `physics_rate / log_rate` steps a
+//! [`Sample`] is recorded into a buffer allocated before the loop: no allocation and no I/O in the loop.
+
+use crate::control::{self, ControlInput, ControlOutput, Controller};
+use crate::reference::{RefState, Reference};
+use crate::scenario::{ControllerKind, Scenario};
+use crate::ship::ShipMotion;
+use crate::vehicle::{self, Actuator, UavParams};
+use crate::wind::{Wind, WindField};
+use crate::world::{BodyState, World};
+use glam::{DQuat, DVec3, EulerRot};
+use serde::Serialize;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// First contact by the gear on the flight deck, within the sink-rate limit, still on the deck at the end.
+    Landed,
+    /// Gear on the deck, but the relative sink rate at contact was over the scenario's limit.
+    HardLanding,
+    /// First contact off the flight deck, or off the deck at the end of the run.
+    MissedDeck,
+    /// The fuselage touched the ship, or any part of the UAV touched the sea.
+    Crashed,
+    /// A non-finite state, or a tracking error beyond `simulation.divergence_error_m`.
+    Diverged,
+    /// No contact by `simulation.end_time_s`.
+    Timeout,
+}
+
+impl Outcome {
+    /// The name used in summaries (`landed`, `hard_landing`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Landed => "landed",
+            Outcome::HardLanding => "hard_landing",
+            Outcome::MissedDeck => "missed_deck",
+            Outcome::Crashed => "crashed",
+            Outcome::Diverged => "diverged",
+            Outcome::Timeout => "timeout",
+        }
+    }
+
+    /// All outcomes, in order of report tables.
+    pub const ALL: [Outcome; 6] = [
+        Outcome::Landed,
+        Outcome::HardLanding,
+        Outcome::MissedDeck,
+        Outcome::Crashed,
+        Outcome::Diverged,
+        Outcome::Timeout,
+    ];
+}
+
+/// Flight mode of the vehicle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Tracking the reference.
+    Approach,
+    /// After first contact: thrust cut, attitude loop off.
+    Touchdown,
+}
+
+/// One logged instant. World frame unless said otherwise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time.
+    pub t_s: f64,
+    /// UAV centre of mass.
+    pub position_m: DVec3,
+    /// UAV velocity.
+    pub velocity_mps: DVec3,
+    /// UAV roll, pitch, yaw (Z-Y-X Euler angles of `world_from_body`).
+    pub attitude_deg: DVec3,
+    /// Reference position p_d.
+    pub ref_position_m: DVec3,
+    /// Reference velocity v_d.
+    pub ref_velocity_mps: DVec3,
+    /// Tracking error e_p = p − p_d.
+    pub error_m: DVec3,
+    /// Air velocity at the UAV.
+    pub wind_mps: DVec3,
+    /// True aerodynamic disturbance force F_d (drag on the air-relative velocity).
+    pub disturbance_n: DVec3,
+    /// The observer's estimate F̂_d (zero without an observer).
+    pub disturbance_estimate_n: DVec3,
+    /// Commanded control force, before saturation.
+    pub force_cmd_n: DVec3,
+    /// Force the propulsion applies (after saturation and lag).
+    pub force_applied_n: DVec3,
+    /// Whether the command was clipped at the maximum force.
+    pub saturated: bool,
+    /// Sliding surface s = e_v + K_p e_p.
+    pub sliding_surface_mps: DVec3,
+    /// Deck target position.
+    pub deck_target_m: DVec3,
+    /// Deck roll, pitch (deg) and heave (m).
+    pub deck_roll_deg: f64,
+    /// Deck pitch.
+    pub deck_pitch_deg: f64,
+    /// Ship heave.
+    pub deck_heave_m: f64,
+    /// Height of the gear's lowest point above the deck plane at the target (along the deck normal).
+    pub gear_height_above_deck_m: f64,
+    /// Reference phase (0 glide, 1 decel, 2 descent).
+    pub phase: u8,
+    /// Whether the vehicle is in touchdown mode.
+    pub touchdown_mode: bool,
+    /// Whether the gear touches the deck.
+    pub gear_on_deck: bool,
+}
+
+/// The first contact and what it looked like.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Touchdown {
+    /// Time of first contact.
+    pub time_s: f64,
+    /// Gear centre relative to the target along the deck (forward positive).
+    pub longitudinal_error_m: f64,
+    /// Gear centre relative to the target across the deck (port positive).
+    pub lateral_error_m: f64,
+    /// Horizontal distance in the deck plane from the target.
+    pub position_error_m: f64,
+    /// Sink rate relative to the deck along its normal, just before contact (positive down).
+    pub sink_rate_mps: f64,
+    /// Speed relative to the deck in the deck plane, just before contact.
+    pub relative_speed_mps: f64,
+    /// Roll relative to the deck.
+    pub relative_roll_deg: f64,
+    /// Pitch relative to the deck.
+    pub relative_pitch_deg: f64,
+    /// Whether rapier reported a collision-start event for it.
+    pub contact_event: bool,
+    /// The deck's velocity at the contact point, as rapier's kinematic body moves it.
+    #[serde(skip)]
+    pub deck_velocity_rapier_mps: DVec3,
+    /// The same from the analytic ship motion.
+    #[serde(skip)]
+    pub deck_velocity_analytic_mps: DVec3,
+}
+
+/// What happened after first contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AfterTouchdown {
+    /// Times the gear lost contact for at least [`BOUNCE_MIN_S`] and touched again.
+    pub bounces: u32,
+    /// Distance the gear centre moved across the deck between first contact and the end.
+    pub slide_m: f64,
+    /// Gear centre relative to the target at the end, along the deck.
+    pub final_longitudinal_m: f64,
+    /// Gear centre relative to the target at the end, across the deck.
+    pub final_lateral_m: f64,
+    /// Whether the gear is on the flight deck at the end.
+    pub on_deck_at_end: bool,
+}
+
+/// A loss of contact shorter than this is contact chatter, not a bounce.
+pub const BOUNCE_MIN_S: f64 = 0.02;
+
+/// A finished run.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// The scenario's name.
+    pub scenario_name: String,
+    /// The controller that flew it.
+    pub controller: ControllerKind,
+    /// Logged samples.
+    pub samples: Vec<Sample>,
+    /// First contact, if any.
+    pub touchdown: Option<Touchdown>,
+    /// After first contact, if any.
+    pub after: Option<AfterTouchdown>,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Why, in words (for `diverged` and `crashed`).
+    pub reason: Option<String>,
+    /// Simulated time.
+    pub sim_time_s: f64,
+    /// Physics steps taken.
+    pub steps: u64,
+    /// The gusts: name, start, end of decay, peak vector.
+    pub gusts: Vec<crate::wind::OneMinusCosineGust>,
+    /// The observer's bandwidth, if any.
+    pub observer_gain: Option<f64>,
+    /// Nominal touchdown time.
+    pub nominal_touchdown_s: f64,
+    /// End of the glide slope.
+    pub glide_end_s: f64,
+}
+
+/// Why a simulation could not be set up.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The scenario failed validation.
+    #[error("invalid scenario: {0}")]
+    Invalid(String),
+}
+
+/// One landing, stepped in fixed time steps.
+pub struct Sim {
+    scenario: Scenario,
+    kind: ControllerKind,
+    params: UavParams,
+    ship: ShipMotion,
+    reference: Reference,
+    wind: WindField,
+    controller: Box<dyn Controller>,
+    actuator: Actuator,
+    world: World,
+    dt_s: f64,
+    steps_per_control: u64,
+    steps_per_log: u64,
+    step: u64,
+    mode: Mode,
+    last_control: ControlOutput,
+    applied_sum_n: DVec3,
+    applied_count: u32,
+    last_ref: RefState,
+    last_wind_mps: DVec3,
+    last_drag_n: DVec3,
+    stop_at_s: f64,
+    samples: Vec<Sample>,
+    touchdown: Option<Touchdown>,
+    touchdown_gear_deck_m: DVec3,
+    outcome: Option<Outcome>,
+    reason: Option<String>,
+    in_contact: bool,
+    airborne_since_s: Option<f64>,
+    bounces: u32,
+    finished: bool,
+    desired_attitude: DQuat,
+}
+
+impl Sim {
+    /// Sets up a landing of `scenario` flown by `kind`.
+    pub fn new(scenario: &Scenario, kind: ControllerKind) -> Result<Sim, SimError> {
+        scenario.validate().map_err(|e| {
+            SimError::Invalid(
+                e.iter()
+                    .map(|x| x.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            )
+        })?;
+        let s = scenario.clone();
+        let params = UavParams::from_config(&s.uav);
+        let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
+        let reference = Reference::new(&s, &ship);
+        let wind = WindField::from_config(&s.wind);
+        let dt_s = 1.0 / s.simulation.physics_rate_hz;
+        let steps_per_control = s.steps_per_control() as u64;
+        let control_dt = dt_s * steps_per_control as f64;
+        let steps_per_log =
+            ((s.simulation.physics_rate_hz / s.simulation.log_rate_hz).round() as u64).max(1);
+        let mut controller = control::make(
+            kind,
+            &s.controller,
+            params.mass_kg,
+            s.simulation.gravity_mps2,
+            control_dt,
+        );
+        let r0 = reference.at(0.0);
+        let desired_attitude = DQuat::from_rotation_z(ship.heading_rad());
+        let uav0 = BodyState {
+            position_m: r0.jet.p,
+            velocity_mps: r0.jet.v,
+            world_from_body: desired_attitude,
+            angvel_radps: DVec3::ZERO,
+        };
+        // The vehicle is trimmed at t = 0: its propulsion already applies the first command.
+        let first = controller.update(&ControlInput {
+            t_s: 0.0,
+            position_m: uav0.position_m,
+            velocity_mps: uav0.velocity_mps,
+            reference: r0.jet,
+            applied_force_n: -DVec3::new(0.0, 0.0, -params.mass_kg * s.simulation.gravity_mps2),
+        });
+        let mut actuator = Actuator::new(
+            params.max_control_force_n,
+            params.actuator_time_constant_s,
+            dt_s,
+            DVec3::ZERO,
+        );
+        actuator.command(first.force_cmd_n);
+        actuator.applied_n = actuator.saturated_cmd_n;
+        let st0 = ship.state(0.0);
+        let world = World::new(
+            s.simulation.gravity_mps2,
+            dt_s,
+            &ship.geometry,
+            (st0.origin_m, st0.world_from_ship),
+            &params,
+            uav0,
+        );
+        let capacity = (s.simulation.end_time_s * s.simulation.log_rate_hz).ceil() as usize + 4;
+        let stop_at_s = s.simulation.end_time_s;
+        let mut sim = Sim {
+            kind,
+            params,
+            ship,
+            reference,
+            wind,
+            controller,
+            actuator,
+            world,
+            dt_s,
+            steps_per_control,
+            steps_per_log,
+            step: 0,
+            mode: Mode::Approach,
+            last_control: first,
+            applied_sum_n: DVec3::ZERO,
+            applied_count: 0,
+            last_ref: r0,
+            last_wind_mps: DVec3::ZERO,
+            last_drag_n: DVec3::ZERO,
+            stop_at_s,
+            samples: Vec::with_capacity(capacity),
+            touchdown: None,
+            touchdown_gear_deck_m: DVec3::ZERO,
+            outcome: None,
+            reason: None,
+            in_contact: false,
+            airborne_since_s: None,
+            bounces: 0,
+            finished: false,
+            desired_attitude,
+            scenario: s,
+        };
+        let uav = sim.world.uav();
+        sim.last_wind_mps = sim.wind.velocity_mps(0.0, uav.position_m);
+        sim.last_drag_n = vehicle::drag_force_n(
+            uav.world_from_body,
+            uav.velocity_mps,
+            sim.last_wind_mps,
+            sim.params.drag_area_m2,
+            sim.scenario.simulation.air_density_kgpm3,
+        );
+        sim.record(uav);
+        Ok(sim)
+    }
+
+    /// Current simulated time.
+    pub fn time_s(&self) -> f64 {
+        self.step as f64 * self.dt_s
+    }
+
+    /// Whether the run has ended.
+    pub fn finished(&self) -> bool {
+        self.finished
+    }
+
+    /// The samples logged so far.
+    pub fn samples(&self) -> &[Sample] {
+        &self.samples
+    }
+
+    /// The UAV's current state.
+    pub fn uav(&self) -> BodyState {
+        self.world.uav()
+    }
+
+    /// The world (for tests that look at rapier's view).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The ship's motion.
+    pub fn ship(&self) -> &ShipMotion {
+        &self.ship
+    }
+
+    /// Deck-frame position of a world point relative to the target, at time `t`.
+    fn deck_frame(&self, t: f64, p_world: DVec3) -> DVec3 {
+        let st = self.ship.state(t);
+        st.world_from_ship.inverse() * (p_world - st.origin_m) - self.ship.geometry.target_ship_m
+    }
+
+    fn gear_centre(&self, uav: &BodyState) -> DVec3 {
+        uav.position_m - uav.world_from_body * DVec3::new(0.0, 0.0, self.params.gear_height_m)
+    }
+
+    fn end(&mut self, outcome: Outcome, reason: Option<String>) {
+        self.outcome = Some(outcome);
+        self.reason = reason;
+        self.finished = true;
+    }
+
+    /// Advances one physics step. Does nothing once finished.
+    pub fn step(&mut self) {
+        if self.finished {
+            return;
+        }
+        let t = self.time_s();
+        let uav = self.world.uav();
+
+        if self.step % self.steps_per_control == 0 && self.step > 0 {
+            let applied_mean = if self.applied_count > 0 {
+                self.applied_sum_n / self.applied_count as f64
+            } else {
+                self.actuator.applied_n
+            };
+            self.applied_sum_n = DVec3::ZERO;
+            self.applied_count = 0;
+            self.last_ref = self.reference.at(t);
+            if self.mode == Mode::Approach {
+                let err = (uav.position_m - self.last_ref.jet.p).length();
+                if !(err <= self.scenario.simulation.divergence_error_m) {
+                    let msg = format!(
+                        "tracking error {err:.1} m exceeds simulation.divergence_error_m = {} m at t = {t:.3} s",
+                        self.scenario.simulation.divergence_error_m
+                    );
+                    self.record_and_end(uav, Outcome::Diverged, msg);
+                    return;
+                }
+            }
+            match self.mode {
+                Mode::Approach => {
+                    self.last_control = self.controller.update(&ControlInput {
+                        t_s: t,
+                        position_m: uav.position_m,
+                        velocity_mps: uav.velocity_mps,
+                        reference: self.last_ref.jet,
+                        applied_force_n: applied_mean,
+                    });
+                    self.actuator.command(self.last_control.force_cmd_n);
+                }
+                Mode::Touchdown => {
+                    let weight = self.params.mass_kg * self.scenario.simulation.gravity_mps2;
+                    self.last_control.force_cmd_n =
+                        DVec3::Z * weight * self.params.touchdown_thrust_fraction;
+                    self.actuator.command(self.last_control.force_cmd_n);
+                }
+            }
+        }
+
+        let applied = self.actuator.step();
+        self.applied_sum_n += applied;
+        self.applied_count += 1;
+
+        let v_air = uav.velocity_mps - self.last_wind_mps;
+        self.wind
+            .advance(t, self.dt_s, uav.position_m, v_air.length());
+        let wind = self.wind.velocity_mps(t, uav.position_m);
+        let drag = vehicle::drag_force_n(
+            uav.world_from_body,
+            uav.velocity_mps,
+            wind,
+            self.params.drag_area_m2,
+            self.scenario.simulation.air_density_kgpm3,
+        );
+        self.last_wind_mps = wind;
+        self.last_drag_n = drag;
+        let torque = match self.mode {
+            Mode::Approach => vehicle::attitude_torque_nm(
+                &self.params,
+                uav.world_from_body,
+                uav.angvel_radps,
+                self.desired_attitude,
+            ),
+            Mode::Touchdown => DVec3::ZERO,
+        };
+        self.world.set_uav_wrench(applied + drag, torque);
+        let t_next = t + self.dt_s;
+        let ship_next = self.ship.state(t_next);
+        self.world
+            .set_ship_next_pose(ship_next.origin_m, ship_next.world_from_ship);
+        self.world.step();
+        self.step += 1;
+        let t = self.time_s();
+        let now = self.world.uav();
+
+        if !now.is_finite() {
+            self.record_and_end(
+                now,
+                Outcome::Diverged,
+                "the UAV's state is not finite".to_string(),
+            );
+            return;
+        }
+        // the sea: any part below the surface
+        let lowest = self
+            .params
+            .gear_feet_body_m
+            .iter()
+            .map(|f| (now.position_m + now.world_from_body * *f).z)
+            .fold(f64::INFINITY, f64::min)
+            - self.params.gear_foot_radius_m;
+        if lowest < self.ship.sea_level_m() {
+            self.record_and_end(
+                now,
+                Outcome::Crashed,
+                format!("the UAV touched the sea at t = {t:.3} s"),
+            );
+            return;
+        }
+
+        let contacts = self.world.contacts();
+        if contacts.fuselage {
+            self.record_and_end(
+                now,
+                Outcome::Crashed,
+                format!("the fuselage touched the ship at t = {t:.3} s"),
+            );
+            return;
+        }
+        match self.mode {
+            Mode::Approach if contacts.any() => self.first_contact(t, &uav, &now, contacts),
+            Mode::Touchdown => {
+                let on = contacts.gear_on_deck || contacts.gear_off_deck;
+                if on && !self.in_contact {
+                    if let Some(since) = self.airborne_since_s {
+                        if t - since >= BOUNCE_MIN_S {
+                            self.bounces += 1;
+                        }
+                    }
+                    self.airborne_since_s = None;
+                } else if !on && self.in_contact {
+                    self.airborne_since_s = Some(t);
+                }
+                self.in_contact = on;
+            }
+            _ => {}
+        }
+
+        if self.step % self.steps_per_log == 0 {
+            self.record(now);
+        }
+        if t >= self.stop_at_s - 1e-9 {
+            let outcome = match (self.mode, self.outcome) {
+                (Mode::Approach, _) => Outcome::Timeout,
+                (Mode::Touchdown, Some(o)) => o,
+                (Mode::Touchdown, None) => Outcome::Landed,
+            };
+            let outcome = if matches!(outcome, Outcome::Landed | Outcome::HardLanding)
+                && !self.gear_on_flight_deck(&now)
+            {
+                Outcome::MissedDeck
+            } else {
+                outcome
+            };
+            if self.step % self.steps_per_log != 0 {
+                self.record(now);
+            }
+            let reason = self.reason.take();
+            self.end(outcome, reason);
+        }
+    }
+
+    fn gear_on_flight_deck(&self, uav: &BodyState) -> bool {
+        let rel = self.deck_frame(self.time_s(), self.gear_centre(uav));
+        let p_ship = rel + self.ship.geometry.target_ship_m;
+        self.ship.geometry.over_flight_deck(p_ship) && rel.z.abs() < 0.5
+    }
+
+    fn record_and_end(&mut self, now: BodyState, outcome: Outcome, reason: String) {
+        if now.is_finite() {
+            self.record(now);
+        }
+        self.end(outcome, Some(reason));
+    }
+
+    fn first_contact(
+        &mut self,
+        t: f64,
+        before: &BodyState,
+        now: &BodyState,
+        contacts: crate::world::ContactReport,
+    ) {
+        let st = self.ship.state(t);
+        let gear = self.gear_centre(now);
+        let contact_point = contacts.gear_contact_point_m.unwrap_or(gear);
+        let deck_v_rapier = self.world.ship_velocity_at_point(contact_point);
+        let p_ship = st.world_from_ship.inverse() * (contact_point - st.origin_m);
+        let deck_v_analytic = self.ship.point_jet(t, p_ship).v;
+        let normal = st.world_from_ship * DVec3::Z;
+        // the UAV's velocity just before the step that made contact, at the gear's contact point
+        let r = contact_point - before.position_m;
+        let v_gear = before.velocity_mps + before.angvel_radps.cross(r);
+        let v_rel = v_gear - deck_v_rapier;
+        let sink = -v_rel.dot(normal);
+        let tangential = v_rel - v_rel.dot(normal) * normal;
+        let rel = self.deck_frame(t, gear);
+        let q_rel = st.world_from_ship.inverse() * now.world_from_body;
+        let (_, pitch, roll) = q_rel.to_euler(EulerRot::ZYX);
+        self.touchdown = Some(Touchdown {
+            time_s: t,
+            longitudinal_error_m: rel.x,
+            lateral_error_m: rel.y,
+            position_error_m: (rel.x * rel.x + rel.y * rel.y).sqrt(),
+            sink_rate_mps: sink,
+            relative_speed_mps: tangential.length(),
+            relative_roll_deg: roll.to_degrees(),
+            relative_pitch_deg: pitch.to_degrees(),
+            contact_event: self.world.contact_event_seen(),
+            deck_velocity_rapier_mps: deck_v_rapier,
+            deck_velocity_analytic_mps: deck_v_analytic,
+        });
+        self.touchdown_gear_deck_m = rel;
+        let outcome = if !contacts.gear_on_deck {
+            Outcome::MissedDeck
+        } else if sink > self.scenario.touchdown.max_sink_rate_mps {
+            Outcome::HardLanding
+        } else {
+            Outcome::Landed
+        };
+        self.outcome = Some(outcome);
+        self.mode = Mode::Touchdown;
+        self.in_contact = true;
+        self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;
+        let weight = self.params.mass_kg * self.scenario.simulation.gravity_mps2;
+        self.actuator
+            .command(DVec3::Z * weight * self.params.touchdown_thrust_fraction);
+    }
+
+    fn record(&mut self, uav: BodyState) {
+        let t = self.time_s();
+        let r = self.reference.at(t);
+        let st = self.ship.state(t);
+        let (yaw, pitch, roll) = uav.world_from_body.to_euler(EulerRot::ZYX);
+        let normal = st.world_from_ship * DVec3::Z;
+        let gear_h = (self.gear_centre(&uav) - st.target.p).dot(normal);
+        let contacts = if self.mode == Mode::Touchdown {
+            self.in_contact
+        } else {
+            false
+        };
+        self.samples.push(Sample {
+            t_s: t,
+            position_m: uav.position_m,
+            velocity_mps: uav.velocity_mps,
+            attitude_deg: DVec3::new(roll.to_degrees(), pitch.to_degrees(), yaw.to_degrees()),
+            ref_position_m: r.jet.p,
+            ref_velocity_mps: r.jet.v,
+            error_m: uav.position_m - r.jet.p,
+            wind_mps: self.last_wind_mps,
+            disturbance_n: self.last_drag_n,
+            disturbance_estimate_n: self
+                .last_control
+                .disturbance_estimate_n
+                .unwrap_or(DVec3::ZERO),
+            force_cmd_n: self.last_control.force_cmd_n,
+            force_applied_n: self.actuator.applied_n,
+            saturated: self.actuator.saturated,
+            sliding_surface_mps: self.last_control.sliding_surface_mps,
+            deck_target_m: st.target.p,
+            deck_roll_deg: st.roll_rad.to_degrees(),
+            deck_pitch_deg: st.pitch_rad.to_degrees(),
+            deck_heave_m: st.heave_m,
+            gear_height_above_deck_m: gear_h,
+            phase: r.phase.index(),
+            touchdown_mode: self.mode == Mode::Touchdown,
+            gear_on_deck: contacts,
+        });
+    }
+
+    /// Runs to the end and returns the finished run.
+    pub fn run(mut self) -> Run {
+        while !self.finished {
+            self.step();
+        }
+        self.into_run()
+    }
+
+    /// The run so far (call when finished).
+    pub fn into_run(self) -> Run {
+        let after = self.touchdown.map(|_| {
+            let now = self.world.uav();
+            let rel = self.deck_frame(self.time_s(), self.gear_centre(&now));
+            let d = rel - self.touchdown_gear_deck_m;
+            AfterTouchdown {
+                bounces: self.bounces,
+                slide_m: (d.x * d.x + d.y * d.y).sqrt(),
+                final_longitudinal_m: rel.x,
+                final_lateral_m: rel.y,
+                on_deck_at_end: self.gear_on_flight_deck(&now),
+            }
+        });
+        let observer_gain =
+            (self.kind == ControllerKind::SmcDob).then_some(self.scenario.controller.observer_gain);
+        Run {
+            scenario_name: self.scenario.name.clone(),
+            controller: self.kind,
+            touchdown: self.touchdown,
+            after,
+            outcome: self.outcome.unwrap_or(Outcome::Timeout),
+            reason: self.reason.clone(),
+            sim_time_s: self.time_s(),
+            steps: self.step,
+            gusts: self.wind.gusts().to_vec(),
+            observer_gain,
+            nominal_touchdown_s: self.reference.touchdown_s(),
+            glide_end_s: self.reference.glide_end_s(),
+            samples: self.samples,
+        }
+    }
+}
+
+/// Flies one landing of `scenario` with `kind` to the end.
+pub fn run(scenario: &Scenario, kind: ControllerKind) -> Result<Run, SimError> {
+    Ok(Sim::new(scenario, kind)?.run())
+}

@@ -1,0 +1,303 @@
+//! The rapier world: the ship as a kinematic body (moved each step with `set_next_kinematic_position`, so contacts
+//! see the deck's real velocity), the UAV as a dynamic body with a fuselage and four gear feet and CCD, forces in,
+//! contacts out. It knows nothing of controllers, wind models or rendering.
+
+use crate::ship::{ShipGeometry, ShipPartKind};
+use crate::vehicle::UavParams;
+use glam::{DQuat, DVec3};
+use rapier3d_f64::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Index of the fuselage in the UAV's compound collider; the gear feet follow it.
+pub const FUSELAGE_SUBSHAPE: u32 = 0;
+
+/// A contact point counts as touching when rapier's solver pushed on it in the last step, or when its points are at
+/// most this far apart (speculative contacts farther apart, which rapier reports early, do not count).
+pub const CONTACT_TOLERANCE_M: f64 = 2e-3;
+
+fn touching(p: &TrackedContact<ContactData>) -> bool {
+    p.dist <= CONTACT_TOLERANCE_M || p.data.impulse > 0.0
+}
+
+/// Friction of the non-skid flight deck against the gear.
+pub const DECK_FRICTION: f64 = 0.8;
+
+/// Restitution of the gear's feet.
+pub const GEAR_RESTITUTION: f64 = 0.1;
+
+/// State of a rigid body (world frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// Centre of mass position.
+    pub position_m: DVec3,
+    /// Linear velocity.
+    pub velocity_mps: DVec3,
+    /// Orientation, `world_from_body`.
+    pub world_from_body: DQuat,
+    /// Angular velocity.
+    pub angvel_radps: DVec3,
+}
+
+impl BodyState {
+    /// Whether every number is finite.
+    pub fn is_finite(&self) -> bool {
+        self.position_m.is_finite()
+            && self.velocity_mps.is_finite()
+            && self.world_from_body.is_finite()
+            && self.angvel_radps.is_finite()
+    }
+}
+
+/// What touches what after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactReport {
+    /// Some gear foot touches the flight deck.
+    pub gear_on_deck: bool,
+    /// Some gear foot touches another part of the ship.
+    pub gear_off_deck: bool,
+    /// The fuselage touches the ship.
+    pub fuselage: bool,
+    /// Mean of the gear's contact points on the deck (world frame), if any.
+    pub gear_contact_point_m: Option<DVec3>,
+}
+
+impl ContactReport {
+    /// Whether anything of the UAV touches the ship.
+    pub fn any(&self) -> bool {
+        self.gear_on_deck || self.gear_off_deck || self.fuselage
+    }
+}
+
+/// Collects rapier's collision events between the UAV and the ship.
+#[derive(Default)]
+struct ContactEvents {
+    started: AtomicBool,
+}
+
+impl EventHandler for ContactEvents {
+    fn handle_collision_event(
+        &self,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        event: CollisionEvent,
+        _contact_pair: Option<&ContactPair>,
+    ) {
+        if event.started() {
+            self.started.store(true, Ordering::Relaxed);
+        }
+    }
+
+    fn handle_contact_force_event(
+        &self,
+        _dt: Real,
+        _bodies: &RigidBodySet,
+        _colliders: &ColliderSet,
+        _contact_pair: &ContactPair,
+        _total_force_magnitude: Real,
+    ) {
+    }
+
+    fn handle_soft_body_tear_event(&self, _soft_bodies: &SoftBodySet, _event: &SoftBodyTearEvent) {}
+}
+
+/// The physics world of one landing.
+pub struct World {
+    physics: PhysicsWorld,
+    ship: RigidBodyHandle,
+    uav: RigidBodyHandle,
+    ship_collider: ColliderHandle,
+    uav_collider: ColliderHandle,
+    ship_kinds: Vec<ShipPartKind>,
+    events: ContactEvents,
+    contact_seen: bool,
+}
+
+impl World {
+    /// Builds the world: gravity `[0, 0, −g]`, step `dt_s`, the ship at `world_from_ship`, the UAV at `uav`.
+    pub fn new(
+        gravity_mps2: f64,
+        dt_s: f64,
+        ship_geometry: &ShipGeometry,
+        ship_pose: (DVec3, DQuat),
+        uav_params: &UavParams,
+        uav: BodyState,
+    ) -> World {
+        let mut physics = PhysicsWorld::default();
+        physics.gravity = DVec3::new(0.0, 0.0, -gravity_mps2);
+        physics.integration_parameters.dt = dt_s;
+        // rapier's defaults (4 substeps at 60 Hz) resolve contacts at 240 Hz; at 1 kHz a single substep is finer.
+        physics.integration_parameters.num_solver_iterations =
+            ((240.0 * dt_s).ceil() as usize).max(1);
+        // Touchdown figures need each contact point's own subshape, distance and impulse every step: no merging of
+        // manifolds into clusters, no reuse of last step's manifolds.
+        physics.integration_parameters.contact_clustering = false;
+        physics.integration_parameters.contact_recycling = false;
+
+        let ship = physics.bodies.insert(
+            RigidBodyBuilder::kinematic_position_based()
+                .pose(Pose::from_parts(ship_pose.0, ship_pose.1))
+                .build(),
+        );
+        let shapes: Vec<(Pose, SharedShape)> = ship_geometry
+            .parts
+            .iter()
+            .map(|p| {
+                let h = p.half_extents_m;
+                (
+                    Pose::from_translation(p.center_m),
+                    SharedShape::cuboid(h.x, h.y, h.z),
+                )
+            })
+            .collect();
+        let ship_collider = physics.colliders.insert_with_parent(
+            ColliderBuilder::compound(shapes)
+                .friction(DECK_FRICTION)
+                .restitution(0.0)
+                .density(0.0)
+                .build(),
+            ship,
+            &mut physics.bodies,
+        );
+
+        let i = uav_params.inertia_kgm2;
+        let uav_body = physics.bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .pose(Pose::from_parts(uav.position_m, uav.world_from_body))
+                .linvel(uav.velocity_mps)
+                .angvel(uav.angvel_radps)
+                .additional_mass_properties(MassProperties::new(DVec3::ZERO, uav_params.mass_kg, i))
+                .ccd_enabled(true)
+                .can_sleep(false)
+                .build(),
+        );
+        let h = uav_params.body_half_extents_m;
+        let mut uav_shapes = vec![(Pose::IDENTITY, SharedShape::cuboid(h.x, h.y, h.z))];
+        for foot in uav_params.gear_feet_body_m {
+            uav_shapes.push((
+                Pose::from_translation(foot),
+                SharedShape::ball(uav_params.gear_foot_radius_m),
+            ));
+        }
+        let uav_collider = physics.colliders.insert_with_parent(
+            ColliderBuilder::compound(uav_shapes)
+                .density(0.0)
+                .friction(DECK_FRICTION)
+                .restitution(GEAR_RESTITUTION)
+                .active_events(ActiveEvents::COLLISION_EVENTS)
+                .build(),
+            uav_body,
+            &mut physics.bodies,
+        );
+        World {
+            physics,
+            ship,
+            uav: uav_body,
+            ship_collider,
+            uav_collider,
+            ship_kinds: ship_geometry.parts.iter().map(|p| p.kind).collect(),
+            events: ContactEvents::default(),
+            contact_seen: false,
+        }
+    }
+
+    /// Moves the kinematic ship to this pose at the end of the next step.
+    pub fn set_ship_next_pose(&mut self, translation_m: DVec3, world_from_ship: DQuat) {
+        self.physics.bodies[self.ship]
+            .set_next_kinematic_position(Pose::from_parts(translation_m, world_from_ship));
+    }
+
+    /// Sets the external force (at the centre of mass) and torque on the UAV for the next step.
+    pub fn set_uav_wrench(&mut self, force_n: DVec3, torque_nm: DVec3) {
+        let b = &mut self.physics.bodies[self.uav];
+        b.reset_forces(false);
+        b.reset_torques(false);
+        b.add_force(force_n, true);
+        b.add_torque(torque_nm, true);
+    }
+
+    /// Advances the world by one step.
+    pub fn step(&mut self) {
+        self.physics.step_with_events(&(), &self.events);
+        if self.events.started.swap(false, Ordering::Relaxed) {
+            self.contact_seen = true;
+        }
+    }
+
+    /// Whether rapier has reported a collision-start event between the UAV and the ship so far.
+    pub fn contact_event_seen(&self) -> bool {
+        self.contact_seen
+    }
+
+    /// The UAV's state.
+    pub fn uav(&self) -> BodyState {
+        let b = &self.physics.bodies[self.uav];
+        BodyState {
+            position_m: b.translation(),
+            velocity_mps: b.linvel(),
+            world_from_body: *b.rotation(),
+            angvel_radps: b.angvel(),
+        }
+    }
+
+    /// The ship body's velocity at a world point, as rapier sees it (from the kinematic pose change).
+    pub fn ship_velocity_at_point(&self, point_m: DVec3) -> DVec3 {
+        self.physics.bodies[self.ship].velocity_at_point(point_m)
+    }
+
+    /// Classifies the contacts between the UAV and the ship.
+    pub fn contacts(&self) -> ContactReport {
+        let mut report = ContactReport::default();
+        if !self.contact_seen {
+            return report;
+        }
+        let Some(pair) = self
+            .physics
+            .narrow_phase
+            .contact_pair(self.uav_collider, self.ship_collider)
+        else {
+            return report;
+        };
+        let uav_first = pair.collider1 == self.uav_collider;
+        let uav_pose = *self.physics.bodies[self.uav].position();
+        let mut sum = DVec3::ZERO;
+        let mut n = 0usize;
+        for m in pair.manifolds() {
+            let (uav_sub, ship_sub) = if uav_first {
+                (m.subshape1, m.subshape2)
+            } else {
+                (m.subshape2, m.subshape1)
+            };
+            if !m.points.iter().any(touching) {
+                continue;
+            }
+            let kind = self
+                .ship_kinds
+                .get(ship_sub as usize)
+                .copied()
+                .unwrap_or(ShipPartKind::Hull);
+            if uav_sub == FUSELAGE_SUBSHAPE {
+                report.fuselage = true;
+            } else if kind == ShipPartKind::FlightDeck {
+                report.gear_on_deck = true;
+                for p in m.points.iter().filter(|p| touching(p)) {
+                    let local = if uav_first { p.local_p1 } else { p.local_p2 };
+                    let in_body = match &m.subshape_poses {
+                        Some(poses) => {
+                            let sub = if uav_first { poses.pos1 } else { poses.pos2 };
+                            sub.map_or(local, |s| s.transform_point(local))
+                        }
+                        None => local,
+                    };
+                    sum += uav_pose.transform_point(in_body);
+                    n += 1;
+                }
+            } else {
+                report.gear_off_deck = true;
+            }
+        }
+        if n > 0 {
+            report.gear_contact_point_m = Some(sum / n as f64);
+        }
+        report
+    }
+}
