@@ -186,6 +186,26 @@ impl JetMat3 {
             m: [[c, -s, z], [s, c, z], [z, z, o]],
         }
     }
+    /// `Rz(heading) · Ry(pitch) · Rx(roll)` with a constant heading, in closed form (4 jet products instead of 54).
+    pub fn heading_pitch_roll(heading_rad: f64, pitch: Jet, roll: Jet) -> JetMat3 {
+        let (st, ct, sp, cp) = (pitch.sin(), pitch.cos(), roll.sin(), roll.cos());
+        let z = Jet::constant(0.0);
+        // Ry(θ)·Rx(φ)
+        let a = [
+            [ct, st * sp, st * cp],
+            [z, cp, -sp],
+            [-st, ct * sp, ct * cp],
+        ];
+        let (s, c) = heading_rad.sin_cos();
+        let mut m = [[z; 3]; 3];
+        for j in 0..3 {
+            m[0][j] = a[0][j].scale(c) - a[1][j].scale(s);
+            m[1][j] = a[0][j].scale(s) + a[1][j].scale(c);
+            m[2][j] = a[2][j];
+        }
+        JetMat3 { m }
+    }
+
     /// Matrix product.
     pub fn mul(&self, o: &JetMat3) -> JetMat3 {
         let mut m = [[Jet::constant(0.0); 3]; 3];
@@ -279,5 +299,24 @@ mod tests {
         let b = smoothstep5(1.0 - 1e-9, 0.0, 1.0);
         assert!(a.v.abs() < 1e-12 && a.d.abs() < 1e-12 && a.dd.abs() < 1e-6);
         assert!((b.v - 1.0).abs() < 1e-12 && b.d.abs() < 1e-12 && b.dd.abs() < 1e-6);
+    }
+
+    #[test]
+    fn closed_form_heading_pitch_roll_equals_the_product() {
+        let (p, r) = (Jet::new(0.03, 0.01, -0.002), Jet::new(-0.05, 0.02, 0.004));
+        let a = JetMat3::heading_pitch_roll(0.7, p, r);
+        let b = JetMat3::rot_z(Jet::constant(0.7))
+            .mul(&JetMat3::rot_y(p))
+            .mul(&JetMat3::rot_x(r));
+        for i in 0..3 {
+            for j in 0..3 {
+                let (x, y) = (a.m[i][j], b.m[i][j]);
+                assert!(
+                    (x.v - y.v).abs() < 1e-15
+                        && (x.d - y.d).abs() < 1e-15
+                        && (x.dd - y.dd).abs() < 1e-15
+                );
+            }
+        }
     }
 }

@@ -17,11 +17,13 @@
 
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod control;
 pub mod jet;
 pub mod metrics;
 pub mod output;
 pub mod reference;
+pub mod rng;
 pub mod scenario;
 pub mod ship;
 pub mod sim;

@@ -60,6 +60,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     })
 }
 
+/// Appends the decimal digits of `n`.
+fn push_u64(out: &mut String, mut n: u64, min_digits: usize) {
+    let mut buf = [0u8; 20];
+    let mut i = buf.len();
+    while n > 0 || buf.len() - i < min_digits.max(1) {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).expect("ASCII digits"));
+}
+
 /// Appends `v` with exactly six decimals (fast, and the same bytes on every machine).
 pub fn push_fixed6(out: &mut String, v: f64) {
     if !v.is_finite() || v.abs() >= 9.0e12 {
@@ -71,8 +83,9 @@ pub fn push_fixed6(out: &mut String, v: f64) {
         out.push('-');
     }
     let a = scaled.unsigned_abs();
-    let (int, frac) = (a / 1_000_000, a % 1_000_000);
-    let _ = write!(out, "{int}.{frac:06}");
+    push_u64(out, a / 1_000_000, 1);
+    out.push('.');
+    push_u64(out, a % 1_000_000, 6);
 }
 
 /// Column names of `trajectory.csv`, with units.

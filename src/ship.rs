@@ -246,9 +246,7 @@ impl ShipMotion {
             v: self.velocity_mps + DVec3::Z * heave.d,
             a: DVec3::Z * heave.dd,
         };
-        let rot = JetMat3::rot_z(Jet::constant(self.heading_rad))
-            .mul(&JetMat3::rot_y(pitch))
-            .mul(&JetMat3::rot_x(roll));
+        let rot = JetMat3::heading_pitch_roll(self.heading_rad, pitch, roll);
         (origin, rot, (heave, pitch, roll))
     }
 

@@ -160,6 +160,11 @@ pub struct AfterTouchdown {
     pub on_deck_at_end: bool,
 }
 
+/// CCD is on once the UAV is within this many ship lengths of the deck target (the paper's 120 m ship: 60 m, which
+/// holds the flight deck, the hangar and the stern, about 8 s before touchdown; at the approach's speeds a body moves
+/// a few centimetres a step, so nothing can tunnel farther out).
+pub const NEAR_SHIP_LENGTHS: f64 = 0.5;
+
 /// A loss of contact shorter than this is contact chatter, not a bounce.
 pub const BOUNCE_MIN_S: f64 = 0.02;
 
@@ -235,6 +240,7 @@ pub struct Sim {
     bounces: u32,
     finished: bool,
     desired_attitude: DQuat,
+    near_ship: bool,
 }
 
 impl Sim {
@@ -258,10 +264,11 @@ impl Sim {
         let control_dt = dt_s * steps_per_control as f64;
         let steps_per_log =
             ((s.simulation.physics_rate_hz / s.simulation.log_rate_hz).round() as u64).max(1);
+        let controller_mass_kg = s.controller.nominal_mass_kg.unwrap_or(params.mass_kg);
         let mut controller = control::make(
             kind,
             &s.controller,
-            params.mass_kg,
+            controller_mass_kg,
             s.simulation.gravity_mps2,
             control_dt,
         );
@@ -331,6 +338,7 @@ impl Sim {
             bounces: 0,
             finished: false,
             desired_attitude,
+            near_ship: false,
             scenario: s,
         };
         let uav = sim.world.uav();
@@ -467,10 +475,16 @@ impl Sim {
             Mode::Touchdown => DVec3::ZERO,
         };
         self.world.set_uav_wrench(applied + drag, torque);
-        let t_next = t + self.dt_s;
-        let ship_next = self.ship.state(t_next);
+        let ship_next = self.ship.state(t + self.dt_s);
         self.world
             .set_ship_next_pose(ship_next.origin_m, ship_next.world_from_ship);
+        // Continuous collision detection only matters within reach of the ship: it is switched on once the UAV is
+        // within [`NEAR_SHIP_LENGTHS`] ship lengths of it, and stays on (rapier's sweeps cost a sixth of a step).
+        self.near_ship = self.near_ship
+            || (uav.position_m - ship_next.target.p).length()
+                < NEAR_SHIP_LENGTHS * self.ship.geometry.length_m;
+        let near = self.near_ship;
+        self.world.set_uav_ccd(near);
         self.world.step();
         self.step += 1;
         let t = self.time_s();

@@ -202,10 +202,9 @@ impl World {
 
     /// Moves the kinematic ship to this pose at the end of the next step.
     pub fn set_ship_next_pose(&mut self, translation_m: DVec3, world_from_ship: DQuat) {
-        self.physics.bodies[self.ship]
-            .set_next_kinematic_position(Pose::from_parts(translation_m, world_from_ship));
+        let pose = Pose::from_parts(translation_m, world_from_ship);
+        self.physics.bodies[self.ship].set_next_kinematic_position(pose);
     }
-
     /// Sets the external force (at the centre of mass) and torque on the UAV for the next step.
     pub fn set_uav_wrench(&mut self, force_n: DVec3, torque_nm: DVec3) {
         let b = &mut self.physics.bodies[self.uav];
@@ -213,6 +212,21 @@ impl World {
         b.reset_torques(false);
         b.add_force(force_n, true);
         b.add_torque(torque_nm, true);
+    }
+
+    /// Switches the UAV's continuous collision detection on or off: rapier's sweeps of fast bodies against fixed
+    /// colliders (`max_ccd_substeps`) and its "bullet" sweeps against kinematic ones (the ship) both follow it.
+    pub fn set_uav_ccd(&mut self, enabled: bool) {
+        let b = &mut self.physics.bodies[self.uav];
+        if b.is_ccd_enabled() != enabled {
+            b.enable_ccd(enabled);
+            self.physics.integration_parameters.max_ccd_substeps = usize::from(enabled);
+        }
+    }
+
+    /// Whether the UAV's continuous collision detection is on.
+    pub fn uav_ccd(&self) -> bool {
+        self.physics.bodies[self.uav].is_ccd_enabled()
     }
 
     /// Advances the world by one step.
