@@ -91,12 +91,68 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Fly a Monte-Carlo campaign of randomised landings (the scenario's [dispersion]) in parallel.
+    Batch {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Controller (default: the scenario's).
+        #[arg(long, value_parser = parse_controller)]
+        controller: Option<ControllerKind>,
+        /// Runs of the whole campaign.
+        #[arg(long)]
+        runs: usize,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Run only shard K of M (1-based), for a cluster's job array: `--shard 2/4`.
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<[usize; 2]>,
+        /// Keep the runs already in --out and fly the missing ones.
+        #[arg(long)]
+        resume: bool,
+        /// Result folder: runs.csv, aggregate.json, dispersion.png, campaign.json.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Merge shard folders of one campaign into one result, identical to the unsharded campaign's.
+    BatchMerge {
+        /// The shard folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// The merged result folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Replay one run of a campaign exactly, writing its trajectory.csv and summary.json.
+    Rerun {
+        /// The campaign's result folder.
+        dir: PathBuf,
+        /// The run's id.
+        #[arg(long)]
+        run: usize,
+        /// Output folder (default: DIR/run-ID).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
         /// The preset's name.
         #[arg(default_value = "paper")]
         name: String,
     },
+}
+
+fn parse_shard(s: &str) -> Result<[usize; 2], String> {
+    let bad = || format!("`{s}` is not a shard: write K/M with 1 <= K <= M, such as 2/4");
+    let (k, m) = s.split_once('/').ok_or_else(bad)?;
+    let (k, m): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        m.trim().parse().map_err(|_| bad())?,
+    );
+    if k == 0 || m == 0 || k > m {
+        return Err(bad());
+    }
+    Ok([k, m])
 }
 
 fn fly(s: &Scenario, kind: ControllerKind) -> Result<(sim::Run, Summary)> {
@@ -221,6 +277,112 @@ fn real_main(cli: Cli) -> Result<()> {
                 output::write_atomic(&path, format!("{report:#}\n").as_bytes())
                     .with_context(|| format!("writing {}", path.display()))?;
             }
+        }
+        Command::Batch {
+            scenario,
+            controller,
+            runs,
+            threads,
+            shard,
+            resume,
+            out,
+        } => {
+            let s = scenario.load()?;
+            let kind = controller.unwrap_or(s.controller.kind);
+            if runs == 0 {
+                bail!("--runs must be at least 1");
+            }
+            let threads = threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if threads == 0 {
+                bail!("--threads must be at least 1");
+            }
+            if let Some([_, m]) = shard {
+                if m > runs {
+                    bail!("--shard ?/{m}: more shards than --runs {runs}");
+                }
+            }
+            if s.dispersion.is_none() {
+                eprintln!(
+                    "note: the scenario has no [dispersion] section: every run flies the same landing"
+                );
+            }
+            static INTERRUPT: std::sync::atomic::AtomicBool =
+                std::sync::atomic::AtomicBool::new(false);
+            let _ = ctrlc::set_handler(|| {
+                if INTERRUPT.swap(true, std::sync::atomic::Ordering::Relaxed) {
+                    std::process::exit(130);
+                }
+                eprintln!(
+                    "interrupted: finishing the landings in flight (Ctrl-C again to stop at once)"
+                );
+            });
+            let t0 = Instant::now();
+            let result = shipland::batch::campaign::run(&shipland::batch::campaign::Options {
+                scenario: &s,
+                controller: kind,
+                runs,
+                seed: s.simulation.seed,
+                threads,
+                shard,
+                out: &out,
+                resume,
+                interrupt: &INTERRUPT,
+                progress: true,
+            })?;
+            let wall = t0.elapsed().as_secs_f64();
+            match &result.aggregate {
+                Some(a) => println!(
+                    "{} landings ({}) in {wall:.1} s on {threads} threads: {:.1} % landed (95 % CI {:.1}–{:.1} %), touchdown error p95 {} m; wrote {}",
+                    a.runs,
+                    kind.name(),
+                    100.0 * a.success_rate,
+                    100.0 * a.success_rate_ci95[0],
+                    100.0 * a.success_rate_ci95[1],
+                    a.touchdown_error_m
+                        .as_ref()
+                        .map_or("–".to_string(), |t| format!("{:.3}", t.p95)),
+                    out.display()
+                ),
+                None => {
+                    eprintln!(
+                        "interrupted after {} landings: {}/runs.csv holds them; complete it with the same command and --resume",
+                        result.rows.len(),
+                        out.display()
+                    );
+                    std::process::exit(130);
+                }
+            }
+        }
+        Command::BatchMerge { dirs, out } => {
+            let a = shipland::batch::campaign::merge(&dirs, &out)?;
+            println!(
+                "merged {} runs from {} shards into {}: {:.1} % landed",
+                a.runs,
+                dirs.len(),
+                out.display(),
+                100.0 * a.success_rate
+            );
+        }
+        Command::Rerun { dir, run, out } => {
+            let (campaign, s, seed) = shipland::batch::campaign::replay_scenario(&dir, run)?;
+            let kind = ControllerKind::from_name(&campaign.controller).with_context(|| {
+                format!(
+                    "{}: unknown controller `{}`",
+                    dir.join("campaign.json").display(),
+                    campaign.controller
+                )
+            })?;
+            let run_out = out.unwrap_or_else(|| dir.join(format!("run-{run}")));
+            let sim_run = sim::run(&s, kind)?;
+            let summary = metrics::summarize(&sim_run, seed);
+            output::prepare_dir(&run_out)?;
+            output::write_run(&run_out, &sim_run.samples, &summary)?;
+            print_summary(&summary);
+            println!(
+                "run {run} (seed {seed}) replayed into {}",
+                run_out.display()
+            );
         }
         Command::Preset { name } => {
             if !PRESET_NAMES.contains(&name.as_str()) {

@@ -116,6 +116,9 @@ pub struct Scenario {
     /// Touchdown limits that decide the outcome.
     #[serde(default)]
     pub touchdown: TouchdownConfig,
+    /// How Monte-Carlo campaigns (`shipland batch`) randomise this scenario; ignored by single runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dispersion: Option<DispersionConfig>,
 }
 
 /// `[simulation]`.
@@ -385,6 +388,10 @@ pub struct ControllerConfig {
     /// The PID baseline's gains.
     #[serde(default)]
     pub pid: PidConfig,
+    /// The mass the controller and observer believe the vehicle has (default: `uav.mass_kg`). Monte-Carlo campaigns
+    /// disperse the true mass and keep this one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nominal_mass_kg: Option<f64>,
 }
 
 /// One 1-cosine discrete gust (MIL-F-8785C form, in time): rise, hold, mirrored decay.
@@ -430,6 +437,101 @@ impl Default for TouchdownConfig {
         TouchdownConfig {
             max_sink_rate_mps: 3.0,
         }
+    }
+}
+
+/// A random distribution of one scenario parameter: `{ uniform = [lo, hi] }` or
+/// `{ normal = { mean = m, std = s, min = lo, max = hi } }` (a normal truncated to [min, max]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Dist {
+    /// Uniform on [lo, hi].
+    Uniform([f64; 2]),
+    /// Normal, truncated to its bounds.
+    Normal(NormalDist),
+}
+
+/// A truncated normal distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormalDist {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+    /// Lower bound.
+    pub min: f64,
+    /// Upper bound.
+    pub max: f64,
+}
+
+impl Dist {
+    /// Draws one value (a truncated normal by rejection, at most 64 tries, then the mean).
+    pub fn sample(&self, rng: &mut crate::rng::Rng) -> f64 {
+        match *self {
+            Dist::Uniform([lo, hi]) => rng.uniform_in(lo, hi),
+            Dist::Normal(n) => {
+                for _ in 0..64 {
+                    let x = n.mean + n.std * rng.normal();
+                    if x >= n.min && x <= n.max {
+                        return x;
+                    }
+                }
+                n.mean.clamp(n.min, n.max)
+            }
+        }
+    }
+
+    /// The range of values it can give.
+    pub fn bounds(&self) -> (f64, f64) {
+        match *self {
+            Dist::Uniform([lo, hi]) => (lo, hi),
+            Dist::Normal(n) => (n.min, n.max),
+        }
+    }
+}
+
+/// `[dispersion]`: what a Monte-Carlo campaign randomises, each key optional (absent: not dispersed).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DispersionConfig {
+    /// Added to each gust's onset time.
+    pub gust_onset_offset_s: Option<Dist>,
+    /// Multiplies each gust's peak vector.
+    pub gust_peak_scale: Option<Dist>,
+    /// Turns each gust's peak vector about the vertical.
+    pub gust_direction_offset_deg: Option<Dist>,
+    /// Multiplies each gust's rise, hold and decay times.
+    pub gust_duration_scale: Option<Dist>,
+    /// Added to the steady wind's x and y components, each drawn on its own.
+    pub steady_wind_offset_mps: Option<Dist>,
+    /// Multiplies every heave, pitch and roll amplitude of the ship.
+    pub ship_amplitude_scale: Option<Dist>,
+    /// Added to the phase of every sinusoid of the ship's motion.
+    pub ship_phase_offset_deg: Option<Dist>,
+    /// Added to each component of the start point.
+    pub start_offset_m: Option<Dist>,
+    /// Multiplies the UAV's true mass (the controller keeps the nominal one).
+    pub mass_scale: Option<Dist>,
+    /// Multiplies the UAV's drag areas.
+    pub drag_scale: Option<Dist>,
+}
+
+impl DispersionConfig {
+    /// The keys and their distributions, in a fixed order.
+    pub fn entries(&self) -> [(&'static str, Option<Dist>); 10] {
+        [
+            ("gust_onset_offset_s", self.gust_onset_offset_s),
+            ("gust_peak_scale", self.gust_peak_scale),
+            ("gust_direction_offset_deg", self.gust_direction_offset_deg),
+            ("gust_duration_scale", self.gust_duration_scale),
+            ("steady_wind_offset_mps", self.steady_wind_offset_mps),
+            ("ship_amplitude_scale", self.ship_amplitude_scale),
+            ("ship_phase_offset_deg", self.ship_phase_offset_deg),
+            ("start_offset_m", self.start_offset_m),
+            ("mass_scale", self.mass_scale),
+            ("drag_scale", self.drag_scale),
+        ]
     }
 }
 
@@ -840,6 +942,49 @@ impl Scenario {
             self.touchdown.max_sink_rate_mps,
             20.0,
         );
+        if let Some(m) = self.controller.nominal_mass_kg {
+            c.positive("controller.nominal_mass_kg", m, 10000.0);
+        }
+        if let Some(d) = &self.dispersion {
+            for (key, dist) in d.entries() {
+                let Some(dist) = dist else { continue };
+                let path = format!("dispersion.{key}");
+                match dist {
+                    Dist::Uniform([lo, hi]) => {
+                        c.finite(&format!("{path}.uniform[0]"), lo);
+                        c.finite(&format!("{path}.uniform[1]"), hi);
+                        if lo.is_finite() && hi.is_finite() && lo > hi {
+                            let allowed = format!("at least the lower bound {}", fmt_value(lo));
+                            c.push(&format!("{path}.uniform[1]"), hi, &allowed);
+                        }
+                    }
+                    Dist::Normal(n) => {
+                        c.finite(&format!("{path}.normal.mean"), n.mean);
+                        c.range(&format!("{path}.normal.std"), n.std, 0.0, 1e6);
+                        c.finite(&format!("{path}.normal.min"), n.min);
+                        c.finite(&format!("{path}.normal.max"), n.max);
+                        if n.min.is_finite()
+                            && n.max.is_finite()
+                            && !(n.min <= n.mean && n.mean <= n.max)
+                        {
+                            c.push(
+                                &format!("{path}.normal.mean"),
+                                n.mean,
+                                "between normal.min and normal.max",
+                            );
+                        }
+                    }
+                }
+                let (lo, hi) = dist.bounds();
+                if key.ends_with("_scale")
+                    && lo.is_finite()
+                    && hi.is_finite()
+                    && !(lo > 0.0 && hi <= 10.0)
+                {
+                    c.push(&path, lo, "a distribution of scale factors within (0, 10]");
+                }
+            }
+        }
 
         if c.errors.is_empty() {
             Ok(())

@@ -1,0 +1,696 @@
+//! Monte-Carlo campaigns: thousands of randomised landings, their dispersion and success rate.
+//!
+//! Run `i` of a campaign with seed `S` has the seed `Rng::derive_seed(S, i)` and draws its scenario from the base
+//! scenario's `[dispersion]` with `Rng::derive(run_seed, 0)`: it depends on (S, i) alone, so results do not depend
+//! on the thread count, on sharding, or on the order of completion. Rows are kept sorted by run id, and every figure
+//! is written with Rust's shortest round-trip float format, so a merge of shards parses back the exact numbers and
+//! gives the same `aggregate.json` bytes as the unsharded campaign.
+
+pub mod campaign;
+pub mod plot;
+
+use crate::metrics;
+use crate::rng::Rng;
+use crate::scenario::{ControllerKind, Scenario};
+use crate::sim::{self, Outcome};
+use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+
+/// Outcome name of a run whose simulation panicked (a bug, recorded rather than fatal).
+pub const PANICKED: &str = "panicked";
+
+/// Names of the figures of each row, after the sampled parameters.
+pub const FIGURE_COLUMNS: &[&str] = &[
+    "touchdown_time_s",
+    "touchdown_error_m",
+    "longitudinal_error_m",
+    "lateral_error_m",
+    "sink_rate_mps",
+    "relative_speed_mps",
+    "bounces",
+    "slide_m",
+    "rms_error_m",
+    "max_error_m",
+    "gust_max_error_m",
+    "observer_rms_error_n",
+];
+
+/// What identifies a campaign (written to `campaign.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Campaign {
+    /// Total runs of the whole campaign.
+    pub runs: usize,
+    /// Campaign seed.
+    pub seed: u64,
+    /// Controller flown.
+    pub controller: String,
+    /// This part: `[k, m]` for shard k of m (1-based), or null for the whole campaign.
+    pub shard: Option<[usize; 2]>,
+    /// The base scenario, as TOML.
+    pub scenario_toml: String,
+}
+
+impl Campaign {
+    /// The run ids of this part: shard k of m takes `[(k−1)·N/m, k·N/m)`.
+    pub fn ids(&self) -> std::ops::Range<usize> {
+        match self.shard {
+            None => 0..self.runs,
+            Some([k, m]) => ((k - 1) * self.runs / m)..(k * self.runs / m),
+        }
+    }
+}
+
+/// The seed of run `id` of a campaign with seed `campaign_seed`.
+pub fn run_seed(campaign_seed: u64, id: usize) -> u64 {
+    Rng::derive_seed(campaign_seed, id as u64)
+}
+
+/// Names of the sampled-parameter columns for a base scenario with `gusts` gusts.
+pub fn param_columns(gusts: usize) -> Vec<String> {
+    let mut c = Vec::new();
+    for i in 1..=gusts {
+        for k in [
+            "start_s",
+            "peak_x_mps",
+            "peak_y_mps",
+            "peak_z_mps",
+            "duration_s",
+        ] {
+            c.push(format!("gust{i}_{k}"));
+        }
+    }
+    for k in [
+        "steady_x_mps",
+        "steady_y_mps",
+        "ship_amplitude_scale",
+        "ship_phase_offset_deg",
+        "start_x_m",
+        "start_y_m",
+        "start_z_m",
+        "mass_kg",
+        "drag_scale",
+    ] {
+        c.push(k.to_string());
+    }
+    c
+}
+
+/// Draws run `id`'s scenario from the base scenario's dispersion; returns it with its sampled parameters (in the
+/// order of [`param_columns`]).
+pub fn sample_scenario(base: &Scenario, run_seed: u64) -> (Scenario, Vec<f64>) {
+    let mut s = base.clone();
+    s.simulation.seed = run_seed;
+    let mut rng = Rng::derive(run_seed, 0);
+    let d = base.dispersion.clone().unwrap_or_default();
+    let mut draw = |dist: Option<crate::scenario::Dist>, neutral: f64| {
+        dist.map_or(neutral, |d| d.sample(&mut rng))
+    };
+    let mut params = Vec::new();
+    for g in &mut s.wind.gusts {
+        let onset = draw(d.gust_onset_offset_s, 0.0);
+        let scale = draw(d.gust_peak_scale, 1.0);
+        let turn = draw(d.gust_direction_offset_deg, 0.0);
+        let dur = draw(d.gust_duration_scale, 1.0);
+        g.start_s = (g.start_s + onset).max(0.0);
+        let peak =
+            DQuat::from_rotation_z(turn.to_radians()) * DVec3::from_array(g.peak_mps) * scale;
+        g.peak_mps = peak.to_array();
+        g.rise_s *= dur;
+        g.hold_s *= dur;
+        g.decay_s *= dur;
+        params.extend([
+            g.start_s,
+            peak.x,
+            peak.y,
+            peak.z,
+            g.rise_s + g.hold_s + g.decay_s,
+        ]);
+    }
+    s.wind.steady_mps[0] += draw(d.steady_wind_offset_mps, 0.0);
+    s.wind.steady_mps[1] += draw(d.steady_wind_offset_mps, 0.0);
+    let amp = draw(d.ship_amplitude_scale, 1.0);
+    let phase = draw(d.ship_phase_offset_deg, 0.0);
+    for h in &mut s.ship.motion.heave {
+        h.amplitude_m *= amp;
+        h.phase_deg += phase;
+    }
+    for a in s
+        .ship
+        .motion
+        .pitch
+        .iter_mut()
+        .chain(s.ship.motion.roll.iter_mut())
+    {
+        a.amplitude_deg *= amp;
+        a.phase_deg += phase;
+    }
+    for i in 0..3 {
+        s.approach.start_m[i] += draw(d.start_offset_m, 0.0);
+    }
+    let mass_scale = draw(d.mass_scale, 1.0);
+    if s.controller.nominal_mass_kg.is_none() {
+        s.controller.nominal_mass_kg = Some(s.uav.mass_kg);
+    }
+    s.uav.mass_kg *= mass_scale;
+    let drag = draw(d.drag_scale, 1.0);
+    for a in &mut s.uav.drag_area_m2 {
+        *a *= drag;
+    }
+    params.extend([
+        s.wind.steady_mps[0],
+        s.wind.steady_mps[1],
+        amp,
+        phase,
+        s.approach.start_m[0],
+        s.approach.start_m[1],
+        s.approach.start_m[2],
+        s.uav.mass_kg,
+        drag,
+    ]);
+    (s, params)
+}
+
+/// One row of `runs.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// Run id within the campaign.
+    pub id: usize,
+    /// The run's seed.
+    pub seed: u64,
+    /// Outcome name (`landed`, …, or `panicked`).
+    pub outcome: String,
+    /// Why, for diverged, crashed and panicked runs.
+    pub reason: String,
+    /// Sampled parameters, in the order of [`param_columns`].
+    pub params: Vec<f64>,
+    /// Figures, in the order of [`FIGURE_COLUMNS`] (NaN where there is none, such as no touchdown).
+    pub figures: Vec<f64>,
+}
+
+impl RunRow {
+    /// A figure by its column name.
+    pub fn figure(&self, name: &str) -> f64 {
+        FIGURE_COLUMNS
+            .iter()
+            .position(|c| *c == name)
+            .map_or(f64::NAN, |i| self.figures[i])
+    }
+}
+
+/// Flies run `id` of a campaign; a panic inside the simulation is caught and recorded as the outcome `panicked`.
+pub fn fly_run(base: &Scenario, kind: ControllerKind, campaign_seed: u64, id: usize) -> RunRow {
+    let seed = run_seed(campaign_seed, id);
+    let (scenario, params) = sample_scenario(base, seed);
+    let result = std::panic::catch_unwind(|| {
+        sim::run(&scenario, kind).map(|r| (metrics::summarize(&r, seed), r.outcome))
+    });
+    let nan = vec![f64::NAN; FIGURE_COLUMNS.len()];
+    match result {
+        Ok(Ok((s, outcome))) => {
+            let td = s.touchdown.as_ref();
+            let f = |g: fn(&metrics::TouchdownSummary) -> f64| td.map_or(f64::NAN, g);
+            let gust_max = s
+                .tracking
+                .gusts
+                .iter()
+                .map(|g| g.max_error_m)
+                .fold(f64::NAN, f64::max);
+            let figures = vec![
+                f(|t| t.time_s),
+                f(|t| t.position_error_m),
+                f(|t| t.longitudinal_error_m),
+                f(|t| t.lateral_error_m),
+                f(|t| t.sink_rate_mps),
+                f(|t| t.relative_speed_mps),
+                f(|t| t.bounces as f64),
+                f(|t| t.slide_m),
+                s.tracking.rms_error_m,
+                s.tracking.max_error_m,
+                gust_max,
+                s.observer.as_ref().map_or(f64::NAN, |o| o.rms_error_n),
+            ];
+            RunRow {
+                id,
+                seed,
+                outcome: outcome.name().to_string(),
+                reason: s.reason.unwrap_or_default(),
+                params,
+                figures,
+            }
+        }
+        Ok(Err(e)) => RunRow {
+            id,
+            seed,
+            outcome: PANICKED.into(),
+            reason: e.to_string(),
+            params,
+            figures: nan,
+        },
+        Err(p) => {
+            let msg = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned());
+            RunRow {
+                id,
+                seed,
+                outcome: PANICKED.into(),
+                reason: msg.unwrap_or_else(|| "panic".into()),
+                params,
+                figures: nan,
+            }
+        }
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The header of `runs.csv`.
+pub fn csv_header(gusts: usize) -> String {
+    let mut h = vec!["run".to_string(), "seed".into()];
+    h.extend(param_columns(gusts));
+    h.push("outcome".into());
+    h.extend(FIGURE_COLUMNS.iter().map(|s| s.to_string()));
+    h.push("reason".into());
+    h.join(",")
+}
+
+/// One row as a CSV line (with its newline).
+pub fn csv_line(row: &RunRow) -> String {
+    let mut out = String::new();
+    let _ = write!(out, "{},{}", row.id, row.seed);
+    for v in &row.params {
+        let _ = write!(out, ",{v}");
+    }
+    let _ = write!(out, ",{}", row.outcome);
+    for v in &row.figures {
+        if v.is_nan() {
+            out.push(',');
+        } else {
+            let _ = write!(out, ",{v}");
+        }
+    }
+    let _ = writeln!(out, ",{}", csv_field(&row.reason));
+    out
+}
+
+/// `runs.csv` of rows sorted by id.
+pub fn rows_csv(rows: &[RunRow], gusts: usize) -> String {
+    let mut out = csv_header(gusts);
+    out.push('\n');
+    for r in rows {
+        out.push_str(&csv_line(r));
+    }
+    out
+}
+
+/// Why a `runs.csv` could not be read back.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}, line {line}: {message}")]
+pub struct CsvError {
+    /// The file.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+fn split_csv(line: &str) -> Vec<String> {
+    let mut fields = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => fields.push(std::mem::take(&mut cur)),
+            _ => cur.push(c),
+        }
+    }
+    fields.push(cur);
+    fields
+}
+
+/// Parses `runs.csv` text written by [`rows_csv`] for a scenario with `gusts` gusts. A last line without its
+/// newline (a run cut off mid-write) is ignored.
+pub fn parse_rows(text: &str, gusts: usize, file: &str) -> Result<Vec<RunRow>, CsvError> {
+    let err = |line: usize, message: String| CsvError {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    let mut lines = text.split_inclusive('\n');
+    let header = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
+    if header.trim_end() != csv_header(gusts) {
+        return Err(err(
+            1,
+            "the header does not match this campaign's scenario".into(),
+        ));
+    }
+    let np = param_columns(gusts).len();
+    let nf = FIGURE_COLUMNS.len();
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let n = i + 2;
+        if !line.ends_with('\n') {
+            break;
+        }
+        let f = split_csv(line.trim_end_matches('\n'));
+        if f.len() != 2 + np + 1 + nf + 1 {
+            return Err(err(
+                n,
+                format!("{} fields, expected {}", f.len(), 2 + np + 1 + nf + 1),
+            ));
+        }
+        let num = |s: &str| -> Result<f64, CsvError> {
+            if s.is_empty() {
+                Ok(f64::NAN)
+            } else {
+                s.parse()
+                    .map_err(|_| err(n, format!("`{s}` is not a number")))
+            }
+        };
+        let id = f[0]
+            .parse()
+            .map_err(|_| err(n, format!("run id `{}` is not a whole number", f[0])))?;
+        let seed = f[1]
+            .parse()
+            .map_err(|_| err(n, format!("seed `{}` is not a whole number", f[1])))?;
+        let params = f[2..2 + np]
+            .iter()
+            .map(|s| num(s))
+            .collect::<Result<_, _>>()?;
+        let outcome = f[2 + np].clone();
+        let figures = f[3 + np..3 + np + nf]
+            .iter()
+            .map(|s| num(s))
+            .collect::<Result<_, _>>()?;
+        rows.push(RunRow {
+            id,
+            seed,
+            outcome,
+            reason: f[3 + np + nf].clone(),
+            params,
+            figures,
+        });
+    }
+    Ok(rows)
+}
+
+/// Mean and percentiles of one figure over the runs that have it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stats {
+    /// Runs with a value.
+    pub n: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// 99th percentile.
+    pub p99: f64,
+    /// Maximum.
+    pub max: f64,
+}
+
+/// Percentile by linear interpolation between closest ranks (`p` in [0, 100]) of sorted values.
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let x = p / 100.0 * (sorted.len() - 1) as f64;
+    let (lo, hi) = (x.floor() as usize, x.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (x - lo as f64)
+}
+
+fn stats(values: impl Iterator<Item = f64>) -> Option<Stats> {
+    let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    Some(Stats {
+        n: v.len(),
+        mean,
+        p50: percentile(&v, 50.0),
+        p95: percentile(&v, 95.0),
+        p99: percentile(&v, 99.0),
+        max: *v.last().unwrap(),
+    })
+}
+
+/// Wilson score interval for `k` successes in `n` trials at normal quantile `z` (1.96 for 95 %).
+pub fn wilson_interval(k: usize, n: usize, z: f64) -> [f64; 2] {
+    if n == 0 {
+        return [0.0, 1.0];
+    }
+    let (k, n) = (k as f64, n as f64);
+    let p = k / n;
+    let denom = 1.0 + z * z / n;
+    let centre = (p + z * z / (2.0 * n)) / denom;
+    let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
+    [(centre - half).max(0.0), (centre + half).min(1.0)]
+}
+
+/// One of the worst runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorstRun {
+    /// Run id.
+    pub run: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// Its outcome.
+    pub outcome: String,
+    /// Its touchdown error (null without a touchdown).
+    pub touchdown_error_m: Option<f64>,
+}
+
+/// `aggregate.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Aggregate {
+    /// Runs in this result.
+    pub runs: usize,
+    /// Campaign seed.
+    pub seed: u64,
+    /// Controller flown.
+    pub controller: String,
+    /// Runs per outcome (all outcomes listed, zeros included).
+    pub counts: std::collections::BTreeMap<String, usize>,
+    /// Fraction `landed`.
+    pub success_rate: f64,
+    /// Wilson 95 % interval of the success rate.
+    pub success_rate_ci95: [f64; 2],
+    /// Touchdown error over runs with a touchdown.
+    pub touchdown_error_m: Option<Stats>,
+    /// Relative sink rate over runs with a touchdown.
+    pub sink_rate_mps: Option<Stats>,
+    /// Maximum tracking error over the approach.
+    pub max_tracking_error_m: Option<Stats>,
+    /// The worst runs: those that did not land first, then the largest touchdown errors (at most 10).
+    pub worst_runs: Vec<WorstRun>,
+}
+
+/// The aggregate of rows (sorted by id).
+pub fn aggregate(rows: &[RunRow], campaign_seed: u64, controller: &str) -> Aggregate {
+    let mut counts = std::collections::BTreeMap::new();
+    for o in Outcome::ALL {
+        counts.insert(o.name().to_string(), 0);
+    }
+    counts.insert(PANICKED.to_string(), 0);
+    for r in rows {
+        *counts.entry(r.outcome.clone()).or_insert(0) += 1;
+    }
+    let landed = counts[Outcome::Landed.name()];
+    let n = rows.len();
+    let mut worst: Vec<&RunRow> = rows.iter().collect();
+    worst.sort_by(|a, b| {
+        let bad = |r: &RunRow| r.outcome != Outcome::Landed.name();
+        let err = |r: &RunRow| {
+            let e = r.figure("touchdown_error_m");
+            if e.is_nan() { f64::INFINITY } else { e }
+        };
+        bad(b)
+            .cmp(&bad(a))
+            .then(err(b).total_cmp(&err(a)))
+            .then(a.id.cmp(&b.id))
+    });
+    let worst_runs = worst
+        .iter()
+        .take(10)
+        .map(|r| {
+            let e = r.figure("touchdown_error_m");
+            WorstRun {
+                run: r.id,
+                seed: r.seed,
+                outcome: r.outcome.clone(),
+                touchdown_error_m: e.is_finite().then_some(e),
+            }
+        })
+        .collect();
+    Aggregate {
+        runs: n,
+        seed: campaign_seed,
+        controller: controller.to_string(),
+        counts,
+        success_rate: if n == 0 {
+            0.0
+        } else {
+            landed as f64 / n as f64
+        },
+        success_rate_ci95: wilson_interval(landed, n, 1.959_963_984_540_054),
+        touchdown_error_m: stats(rows.iter().map(|r| r.figure("touchdown_error_m"))),
+        sink_rate_mps: stats(rows.iter().map(|r| r.figure("sink_rate_mps"))),
+        max_tracking_error_m: stats(rows.iter().map(|r| r.figure("max_error_m"))),
+        worst_runs,
+    }
+}
+
+/// Mean and covariance of the touchdown points (longitudinal, lateral) of landed runs.
+pub fn touchdown_covariance(rows: &[RunRow]) -> Option<([f64; 2], [[f64; 2]; 2])> {
+    let pts: Vec<[f64; 2]> = rows
+        .iter()
+        .map(|r| {
+            [
+                r.figure("longitudinal_error_m"),
+                r.figure("lateral_error_m"),
+            ]
+        })
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+        .collect();
+    if pts.len() < 3 {
+        return None;
+    }
+    let n = pts.len() as f64;
+    let m = [
+        pts.iter().map(|p| p[0]).sum::<f64>() / n,
+        pts.iter().map(|p| p[1]).sum::<f64>() / n,
+    ];
+    let mut c = [[0.0; 2]; 2];
+    for p in &pts {
+        let d = [p[0] - m[0], p[1] - m[1]];
+        for i in 0..2 {
+            for j in 0..2 {
+                c[i][j] += d[i] * d[j] / (n - 1.0);
+            }
+        }
+    }
+    Some((m, c))
+}
+
+/// Points of the k-σ ellipse of a 2-D covariance around its mean.
+pub fn sigma_ellipse(mean: [f64; 2], cov: [[f64; 2]; 2], k: f64, points: usize) -> Vec<(f64, f64)> {
+    let (a, b, d) = (cov[0][0], cov[0][1], cov[1][1]);
+    let tr = a + d;
+    let det = a * d - b * b;
+    let disc = (tr * tr / 4.0 - det).max(0.0).sqrt();
+    let (l1, l2) = (tr / 2.0 + disc, (tr / 2.0 - disc).max(0.0));
+    let angle = if b.abs() > 1e-300 {
+        (l1 - a).atan2(b)
+    } else if a >= d {
+        0.0
+    } else {
+        std::f64::consts::FRAC_PI_2
+    };
+    let (s, c) = angle.sin_cos();
+    (0..=points)
+        .map(|i| {
+            let t = i as f64 / points as f64 * std::f64::consts::TAU;
+            let (x, y) = (k * l1.sqrt() * t.cos(), k * l2.sqrt() * t.sin());
+            (mean[0] + c * x - s * y, mean[1] + s * x + c * y)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_interval_matches_the_formula() {
+        // 95 % Wilson interval for 90 / 100: [0.8256, 0.9448] (textbook value)
+        let [lo, hi] = wilson_interval(90, 100, 1.959_963_984_540_054);
+        assert!(
+            (lo - 0.8256).abs() < 5e-4 && (hi - 0.9448).abs() < 5e-4,
+            "{lo} {hi}"
+        );
+        let [lo, hi] = wilson_interval(0, 10, 1.96);
+        assert_eq!(lo, 0.0);
+        assert!((hi - 0.2775).abs() < 5e-4, "{hi}");
+    }
+
+    #[test]
+    fn percentiles_interpolate_between_ranks() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
+        assert_eq!(percentile(&v, 50.0), 3.0);
+        assert_eq!(percentile(&v, 95.0), 4.8);
+        assert_eq!(percentile(&v, 100.0), 5.0);
+    }
+
+    #[test]
+    fn one_sigma_ellipse_of_a_diagonal_covariance_has_the_sigmas_as_axes() {
+        let e = sigma_ellipse([1.0, 2.0], [[4.0, 0.0], [0.0, 1.0]], 1.0, 4);
+        assert!((e[0].0 - 3.0).abs() < 1e-12 && (e[0].1 - 2.0).abs() < 1e-12);
+        assert!((e[1].0 - 1.0).abs() < 1e-12 && (e[1].1 - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rows_round_trip_through_csv_exactly() {
+        let row = RunRow {
+            id: 3,
+            seed: u64::MAX - 5,
+            outcome: "landed".into(),
+            reason: "a, \"quoted\" reason".into(),
+            params: param_columns(2)
+                .iter()
+                .enumerate()
+                .map(|(i, _)| 0.1 * i as f64 + 1e-17)
+                .collect(),
+            figures: (0..FIGURE_COLUMNS.len())
+                .map(|i| {
+                    if i == 3 {
+                        f64::NAN
+                    } else {
+                        1.0 / (i + 1) as f64
+                    }
+                })
+                .collect(),
+        };
+        let text = rows_csv(std::slice::from_ref(&row), 2);
+        let back = parse_rows(&text, 2, "x").unwrap();
+        assert_eq!(back.len(), 1);
+        assert_eq!(back[0].params, row.params);
+        assert!(back[0].figures[3].is_nan());
+        assert_eq!(back[0].figures[0], row.figures[0]);
+        assert_eq!(back[0].reason, row.reason);
+        // a cut-off last line is ignored
+        let cut = &text[..text.len() - 3];
+        assert!(parse_rows(cut, 2, "x").unwrap().is_empty());
+    }
+
+    #[test]
+    fn sampling_depends_on_the_run_seed_alone() {
+        let s = Scenario::paper();
+        let (a, pa) = sample_scenario(&s, run_seed(11, 5));
+        let (b, pb) = sample_scenario(&s, run_seed(11, 5));
+        assert_eq!(a, b);
+        assert_eq!(pa, pb);
+        let (_, pc) = sample_scenario(&s, run_seed(11, 6));
+        assert_ne!(pa, pc);
+        assert_eq!(pa.len(), param_columns(2).len());
+        a.validate().unwrap();
+    }
+}

@@ -1,0 +1,229 @@
+//! `dispersion.png`: the touchdown points of a campaign on a top view of the flight deck, with the target and the
+//! 1σ and 2σ ellipses of the landed runs.
+
+use super::{RunRow, sigma_ellipse, touchdown_covariance};
+use crate::output::OutputError;
+use crate::ship::ShipGeometry;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Registers the embedded DejaVu Sans as plotters' `sans-serif` (once per process).
+pub fn register_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let bytes: &'static [u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font is valid"));
+    });
+}
+
+/// Draws the dispersion plot of `rows` (touchdown points relative to the target, deck frame) into a PNG at `path`,
+/// written atomically.
+pub fn dispersion_png(
+    path: &Path,
+    rows: &[RunRow],
+    deck: &ShipGeometry,
+    title: &str,
+) -> Result<(), OutputError> {
+    register_font();
+    let (w, h) = (1400u32, 1000u32);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw(&root, rows, deck, title).map_err(|e| OutputError::File {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(format!("drawing failed: {e}")),
+        })?;
+        root.present().map_err(|e| OutputError::File {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+    }
+    let png = crate::batch::plot::encode_png(&buf, w, h);
+    crate::output::write_atomic(path, &png)
+}
+
+/// Encodes an RGB8 buffer as PNG bytes.
+pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
+    use image::ImageEncoder;
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgb, w, h, image::ExtendedColorType::Rgb8)
+        .expect("encoding an in-memory RGB buffer as PNG cannot fail");
+    out
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    rows: &[RunRow],
+    deck: &ShipGeometry,
+    title: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let root = root.margin(10, 0, 0, 0).titled(title, ("sans-serif", 30))?;
+    let (left, right) = root.split_horizontally(root.dim_in_pixel().0 * 11 / 20);
+    let pts: Vec<(f64, f64, &str)> = rows
+        .iter()
+        .map(|r| {
+            (
+                r.figure("longitudinal_error_m"),
+                r.figure("lateral_error_m"),
+                r.outcome.as_str(),
+            )
+        })
+        .filter(|p| p.0.is_finite() && p.1.is_finite())
+        .collect();
+    // left: the whole flight deck (and any point off it)
+    let stern = -deck.length_m / 2.0 - deck.target_ship_m.x;
+    let fwd = stern + deck.deck_length_m;
+    let (port, stbd) = (
+        deck.beam_m / 2.0 - deck.target_ship_m.y,
+        -deck.beam_m / 2.0 - deck.target_ship_m.y,
+    );
+    let (mut x0, mut x1, mut y0, mut y1) = (stern - 1.0, fwd + 1.0, stbd - 1.0, port + 1.0);
+    for p in &pts {
+        x0 = x0.min(p.0 - 0.5);
+        x1 = x1.max(p.0 + 0.5);
+        y0 = y0.min(p.1 - 0.5);
+        y1 = y1.max(p.1 + 0.5);
+    }
+    panel(
+        &left,
+        &pts,
+        rows,
+        [x0, x1, y0, y1],
+        Some([stern, fwd, stbd, port]),
+        "flight deck (top view)",
+        1.0,
+        "m",
+    )?;
+    // right: zoomed on the touchdown points, in centimetres
+    let r = pts
+        .iter()
+        .map(|p| p.0.abs().max(p.1.abs()))
+        .fold(0.01, f64::max)
+        * 1.25;
+    panel(
+        &right,
+        &pts,
+        rows,
+        [-r, r, -r, r],
+        None,
+        "zoom on the touchdown points",
+        100.0,
+        "cm",
+    )?;
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    pts: &[(f64, f64, &str)],
+    rows: &[RunRow],
+    range_m: [f64; 4],
+    deck_m: Option<[f64; 4]>,
+    caption: &str,
+    scale: f64,
+    unit: &str,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let [x0, x1, y0, y1] = range_m.map(|v| v * scale);
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 24))
+        .margin(15)
+        .x_label_area_size(55)
+        .y_label_area_size(75)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(format!("along the deck, forward of the target ({unit})"))
+        .y_desc(format!("across the deck, to port ({unit})"))
+        .label_style(("sans-serif", 18))
+        .axis_desc_style(("sans-serif", 20))
+        .draw()?;
+    if let Some([a, b, c, d]) = deck_m.map(|v| v.map(|x| x * scale)) {
+        let deck_colour = RGBColor(205, 210, 215);
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(a, c), (b, d)],
+            deck_colour.filled(),
+        )))?;
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, c), (b, d)],
+                BLACK.stroke_width(2),
+            )))?
+            .label("flight deck")
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 6), (x + 16, y + 6)], deck_colour.filled())
+            });
+    }
+    // the target: a red star, under the points
+    let star: Vec<(i32, i32)> = (0..10)
+        .map(|i| {
+            let a = std::f64::consts::FRAC_PI_2 + i as f64 * std::f64::consts::PI / 5.0;
+            let r = if i % 2 == 0 { 14.0 } else { 6.0 };
+            ((r * a.cos()) as i32, (-r * a.sin()) as i32)
+        })
+        .collect();
+    let small: Vec<(i32, i32)> = star.iter().map(|p| (p.0 / 2, p.1 / 2)).collect();
+    chart
+        .draw_series(std::iter::once(
+            EmptyElement::at((0.0, 0.0)) + Polygon::new(star, RED.filled()),
+        ))?
+        .label("target")
+        .legend(move |(x, y)| {
+            EmptyElement::at((x + 8, y)) + Polygon::new(small.clone(), RED.filled())
+        });
+    for (outcome, colour) in [
+        ("landed", RGBColor(30, 140, 60)),
+        ("hard_landing", RGBColor(230, 140, 0)),
+        ("missed_deck", RGBColor(120, 60, 200)),
+        ("crashed", RGBColor(200, 0, 0)),
+    ] {
+        let series: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| p.2 == outcome)
+            .map(|p| (p.0 * scale, p.1 * scale))
+            .collect();
+        if series.is_empty() {
+            continue;
+        }
+        let n = series.len();
+        chart
+            .draw_series(
+                series
+                    .into_iter()
+                    .map(move |p| Circle::new(p, 3, colour.filled())),
+            )?
+            .label(format!("{outcome} ({n})"))
+            .legend(move |(x, y)| Circle::new((x + 8, y), 5, colour.filled()));
+    }
+    let landed: Vec<RunRow> = rows
+        .iter()
+        .filter(|r| r.outcome == "landed")
+        .cloned()
+        .collect();
+    if let Some((m, c)) = touchdown_covariance(&landed) {
+        for (k, style) in [
+            (1.0, BLUE.stroke_width(3)),
+            (2.0, BLUE.mix(0.6).stroke_width(2)),
+        ] {
+            let ellipse: Vec<(f64, f64)> = sigma_ellipse(m, c, k, 120)
+                .into_iter()
+                .map(|(x, y)| (x * scale, y * scale))
+                .collect();
+            chart
+                .draw_series(std::iter::once(PathElement::new(ellipse, style)))?
+                .label(format!("{k:.0}σ ellipse (landed)"))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
+        }
+    }
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 18))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()?;
+    Ok(())
+}
