@@ -22,6 +22,7 @@ pub mod jet;
 pub mod metrics;
 pub mod output;
 pub mod reference;
+pub mod report;
 pub mod scenario;
 pub mod ship;
 pub mod sim;

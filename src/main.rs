@@ -91,6 +91,17 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Fly the scenario with each controller and write the paper's Results as figures, report.md and report.html.
+    Report {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Controllers to fly, comma-separated (default: smc-dob,smc,pid).
+        #[arg(long, value_delimiter = ',', value_parser = parse_controller)]
+        controllers: Option<Vec<ControllerKind>>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
         /// The preset's name.
@@ -221,6 +232,37 @@ fn real_main(cli: Cli) -> Result<()> {
                 output::write_atomic(&path, format!("{report:#}\n").as_bytes())
                     .with_context(|| format!("writing {}", path.display()))?;
             }
+        }
+        Command::Report {
+            scenario,
+            controllers,
+            out,
+        } => {
+            let s = scenario.load()?;
+            let mut kinds = controllers.unwrap_or_else(|| ControllerKind::ALL.to_vec());
+            let mut seen = std::collections::HashSet::new();
+            kinds.retain(|k| seen.insert(*k));
+            let report = shipland::report::write_report(&out, &s, &kinds)?;
+            for r in &report.runs {
+                print_summary(&r.summary);
+            }
+            for u in &report.uub {
+                let a = u.windows.iter().find(|w| w.name == "approach");
+                println!(
+                    "UUB {}: {} (approach: max |s| {:.4} m/s, bound {:.4} m/s; with the estimation error alone {:.4} m/s)",
+                    u.controller,
+                    if u.holds { "holds" } else { "does not hold" },
+                    a.map_or(0.0, |w| w.max_s_mps),
+                    a.map_or(0.0, |w| w.loop_mismatch.bound_mps),
+                    a.map_or(0.0, |w| w.estimation.bound_mps)
+                );
+            }
+            println!(
+                "wrote {} files to {}: report.md, report.html and {} figures",
+                report.files.len(),
+                out.display(),
+                shipland::report::FIGURE_FILES.len()
+            );
         }
         Command::Preset { name } => {
             if !PRESET_NAMES.contains(&name.as_str()) {

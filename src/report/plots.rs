@@ -1,0 +1,608 @@
+//! A small, reusable plotting layer on top of `plotters`: stacked time-series panels that share a time axis, with
+//! shaded and labelled windows (gusts) and vertical event markers, rendered in memory and written as PNG atomically.
+//!
+//! ```no_run
+//! use shipland::report::plots::{Panel, Series, TimeSeriesFigure, Window, write_time_series, BLUE};
+//! let points: Vec<(f64, f64)> = (0..100).map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin())).collect();
+//! let fig = TimeSeriesFigure {
+//!     title: "A sine".into(),
+//!     panels: vec![Panel::new("y (m)", vec![Series::new("sin t", BLUE, points)])],
+//!     windows: vec![Window::new("Gust 1", 2.0, 3.0)],
+//!     ..TimeSeriesFigure::default()
+//! };
+//! write_time_series(std::path::Path::new("sine.png"), &fig).unwrap();
+//! ```
+//!
+//! Text is drawn in DejaVu Sans, embedded in the binary: no system font library is needed.
+
+use crate::output::{OutputError, write_atomic};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::OnceLock;
+
+pub use plotters::style::RGBColor;
+
+/// The font family name the embedded font is registered under.
+pub const FONT_FAMILY: &str = "sans-serif";
+
+static FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Black, for true values and text.
+pub const BLACK: RGBColor = RGBColor(0, 0, 0);
+/// The grey of nominal (reference) paths.
+pub const GREY: RGBColor = RGBColor(128, 128, 128);
+/// The green of `smc-dob`.
+pub const GREEN: RGBColor = RGBColor(20, 160, 40);
+/// The blue of `smc`.
+pub const BLUE: RGBColor = RGBColor(31, 100, 200);
+/// The purple of `pid`.
+pub const PURPLE: RGBColor = RGBColor(150, 60, 170);
+/// Red, for targets, limits and bounds.
+pub const RED: RGBColor = RGBColor(220, 20, 30);
+/// Orange, for a second estimate or bound.
+pub const ORANGE: RGBColor = RGBColor(235, 130, 0);
+
+/// The fill of a shaded window.
+const WINDOW_FILL: RGBColor = RGBColor(255, 228, 170);
+
+/// Why a figure could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The embedded font could not be parsed (a broken build).
+    #[error("the embedded font assets/fonts/DejaVuSans.ttf could not be loaded")]
+    Font,
+    /// plotters failed to draw.
+    #[error("drawing {what}: {message}")]
+    Draw {
+        /// The figure.
+        what: String,
+        /// plotters' message.
+        message: String,
+    },
+    /// The PNG encoder failed.
+    #[error("encoding {what} as PNG: {message}")]
+    Encode {
+        /// The figure.
+        what: String,
+        /// The encoder's message.
+        message: String,
+    },
+    /// A figure was asked for with nothing in it.
+    #[error("figure {0} has no panels or no points to plot")]
+    Empty(String),
+    /// The file could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// Registers the embedded font with plotters (once per process).
+pub fn register_font() -> Result<(), PlotError> {
+    static DONE: OnceLock<bool> = OnceLock::new();
+    let ok = *DONE.get_or_init(|| {
+        plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_TTF).is_ok()
+    });
+    if ok { Ok(()) } else { Err(PlotError::Font) }
+}
+
+/// The text style of the embedded font at `size_px`.
+pub fn font(size_px: u32) -> TextStyle<'static> {
+    (FONT_FAMILY, size_px).into_font().color(&BLACK)
+}
+
+/// A plotters error as a [`PlotError::Draw`] for the figure `what`.
+pub fn draw_err<E: std::fmt::Display>(what: &str) -> impl Fn(E) -> PlotError + '_ {
+    move |e| PlotError::Draw {
+        what: what.to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// How a series' line is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LineKind {
+    /// A continuous line.
+    Solid,
+    /// Dashes.
+    Dashed,
+}
+
+/// One labelled curve of (x, y) points (x is time in seconds for time-series panels).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text; an empty label leaves the series out of the legend.
+    pub label: String,
+    /// Line colour.
+    pub color: RGBColor,
+    /// Line width in pixels.
+    pub width_px: u32,
+    /// Solid or dashed.
+    pub line: LineKind,
+    /// The points, in order; non-finite values are skipped.
+    pub points: Vec<(f64, f64)>,
+}
+
+impl Series {
+    /// A solid line of width 2.
+    pub fn new(label: impl Into<String>, color: RGBColor, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            label: label.into(),
+            color,
+            width_px: 2,
+            line: LineKind::Solid,
+            points,
+        }
+    }
+
+    /// The same series, dashed.
+    pub fn dashed(mut self) -> Series {
+        self.line = LineKind::Dashed;
+        self
+    }
+
+    /// The same series with another line width.
+    pub fn width(mut self, width_px: u32) -> Series {
+        self.width_px = width_px;
+        self
+    }
+}
+
+/// Where a panel's legend goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Legend {
+    /// Top right (the default).
+    #[default]
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom left.
+    LowerLeft,
+    /// Bottom right.
+    LowerRight,
+    /// No legend.
+    Hidden,
+}
+
+/// One panel: a y axis with its label (units included) and its series.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Caption of the y axis, with units, e.g. `"e_x (m)"`.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Fixed y range; `None` fits the data with a margin.
+    pub y_range: Option<(f64, f64)>,
+    /// Where the legend goes.
+    pub legend: Legend,
+}
+
+impl Panel {
+    /// A panel fitted to its data.
+    pub fn new(y_label: impl Into<String>, series: Vec<Series>) -> Panel {
+        Panel {
+            y_label: y_label.into(),
+            series,
+            y_range: None,
+            legend: Legend::UpperRight,
+        }
+    }
+
+    /// The same panel with its legend elsewhere.
+    pub fn legend(mut self, legend: Legend) -> Panel {
+        self.legend = legend;
+        self
+    }
+
+    /// The same panel with a fixed y range.
+    pub fn y_range(mut self, lo: f64, hi: f64) -> Panel {
+        self.y_range = Some((lo, hi));
+        self
+    }
+
+    /// The y range of the data within `x_range`, with a 6 % margin (or the fixed range).
+    pub fn fitted_y_range(&self, x_range: (f64, f64)) -> (f64, f64) {
+        if let Some(r) = self.y_range {
+            return r;
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for s in &self.series {
+            for &(x, y) in &s.points {
+                if x >= x_range.0 && x <= x_range.1 && y.is_finite() {
+                    lo = lo.min(y);
+                    hi = hi.max(y);
+                }
+            }
+        }
+        if !lo.is_finite() {
+            return (-1.0, 1.0);
+        }
+        let span = hi - lo;
+        let pad = if span > 1e-12 {
+            0.06 * span
+        } else {
+            0.5 * lo.abs().max(1e-3)
+        };
+        (lo - pad, hi + pad)
+    }
+}
+
+/// A shaded, labelled interval of the time axis (a gust).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Window {
+    /// Label drawn at its top, e.g. `"Gust 1"`.
+    pub label: String,
+    /// Start (s).
+    pub start_s: f64,
+    /// End (s).
+    pub end_s: f64,
+}
+
+impl Window {
+    /// A window from `start_s` to `end_s`.
+    pub fn new(label: impl Into<String>, start_s: f64, end_s: f64) -> Window {
+        Window {
+            label: label.into(),
+            start_s,
+            end_s,
+        }
+    }
+}
+
+/// A vertical dashed line at an instant, labelled (e.g. the touchdown).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Marker {
+    /// Label drawn next to the line.
+    pub label: String,
+    /// The instant (s).
+    pub t_s: f64,
+}
+
+/// A figure of panels stacked over a shared time axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimeSeriesFigure {
+    /// Title over the panels.
+    pub title: String,
+    /// Caption of the shared x axis.
+    pub x_label: String,
+    /// Shown time range; `None` fits the data.
+    pub x_range: Option<(f64, f64)>,
+    /// The panels, top to bottom.
+    pub panels: Vec<Panel>,
+    /// Shaded windows, on every panel.
+    pub windows: Vec<Window>,
+    /// Vertical markers, on every panel.
+    pub markers: Vec<Marker>,
+    /// Size of the PNG in pixels.
+    pub size_px: (u32, u32),
+}
+
+impl Default for TimeSeriesFigure {
+    fn default() -> Self {
+        TimeSeriesFigure {
+            title: String::new(),
+            x_label: "time (s)".into(),
+            x_range: None,
+            panels: Vec::new(),
+            windows: Vec::new(),
+            markers: Vec::new(),
+            size_px: (1600, 900),
+        }
+    }
+}
+
+impl TimeSeriesFigure {
+    /// The shown time range: the fixed one, or that of all points.
+    pub fn fitted_x_range(&self) -> (f64, f64) {
+        if let Some(r) = self.x_range {
+            return r;
+        }
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for p in &self.panels {
+            for s in &p.series {
+                for &(x, _) in &s.points {
+                    if x.is_finite() {
+                        lo = lo.min(x);
+                        hi = hi.max(x);
+                    }
+                }
+            }
+        }
+        if !lo.is_finite() || hi <= lo {
+            (0.0, 1.0)
+        } else {
+            (lo, hi)
+        }
+    }
+}
+
+/// A drawing area of the in-memory bitmap backend.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// Renders a picture of `size_px` drawn by `draw` (on a white background) and returns the PNG bytes.
+pub fn render_png(
+    what: &str,
+    size_px: (u32, u32),
+    draw: impl FnOnce(&Area) -> Result<(), PlotError>,
+) -> Result<Vec<u8>, PlotError> {
+    register_font()?;
+    let (w, h) = size_px;
+    let mut rgb = vec![255u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        draw(&root)?;
+        root.present().map_err(draw_err(what))?;
+    }
+    encode_png(what, w, h, &rgb)
+}
+
+/// Encodes 8-bit RGB pixels as PNG.
+pub fn encode_png(what: &str, w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, PlotError> {
+    let enc_err = |e: png::EncodingError| PlotError::Encode {
+        what: what.to_string(),
+        message: e.to_string(),
+    };
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        let mut writer = enc.write_header().map_err(enc_err)?;
+        writer.write_image_data(rgb).map_err(enc_err)?;
+    }
+    Ok(out)
+}
+
+/// Draws one time-series panel into `area`: shaded windows, markers, the series, a legend. The x axis is captioned
+/// only when `x_label` is given (the bottom panel of a stack).
+pub fn draw_panel(
+    what: &str,
+    area: &Area,
+    panel: &Panel,
+    x_range: (f64, f64),
+    windows: &[Window],
+    markers: &[Marker],
+    x_label: Option<&str>,
+) -> Result<(), PlotError> {
+    let e = draw_err(what);
+    let (y0, y1) = panel.fitted_y_range(x_range);
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .x_label_area_size(if x_label.is_some() { 48 } else { 26 })
+        .y_label_area_size(92)
+        .build_cartesian_2d(x_range.0..x_range.1, y0..y1)
+        .map_err(&e)?;
+    let (dx, dy) = (
+        tick_decimals(x_range.1 - x_range.0, 12),
+        tick_decimals(y1 - y0, 6),
+    );
+    let fx = move |v: &f64| tick_label(*v, dx);
+    let fy = move |v: &f64| tick_label(*v, dy);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .y_desc(panel.y_label.as_str())
+        .label_style(font(16))
+        .axis_desc_style(font(17))
+        .y_labels(6)
+        .x_labels(12);
+    if let Some(x) = x_label {
+        mesh.x_desc(x);
+    }
+    mesh.draw().map_err(&e)?;
+
+    for w in windows {
+        let (a, b) = (w.start_s.max(x_range.0), w.end_s.min(x_range.1));
+        if b <= a {
+            continue;
+        }
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, y0), (b, y1)],
+                WINDOW_FILL.mix(0.55).filled(),
+            )))
+            .map_err(&e)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                w.label.clone(),
+                (a, y1),
+                font(16).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Left,
+                    plotters::style::text_anchor::VPos::Top,
+                )),
+            )))
+            .map_err(&e)?;
+    }
+    for m in markers {
+        if m.t_s < x_range.0 || m.t_s > x_range.1 {
+            continue;
+        }
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(m.t_s, y0), (m.t_s, y1)],
+                6,
+                4,
+                BLACK.mix(0.6).stroke_width(1),
+            ))
+            .map_err(&e)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                m.label.clone(),
+                (m.t_s, y1),
+                font(15).pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Right,
+                    plotters::style::text_anchor::VPos::Top,
+                )),
+            )))
+            .map_err(&e)?;
+    }
+
+    let mut labelled = false;
+    for s in &panel.series {
+        let pts = decimate(&s.points, |p| chart.backend_coord(&p));
+        let style = s.color.stroke_width(s.width_px);
+        let anno = match s.line {
+            LineKind::Solid => chart.draw_series(LineSeries::new(pts, style)),
+            LineKind::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, style)),
+        }
+        .map_err(&e)?;
+        if !s.label.is_empty() {
+            labelled = true;
+            let (color, width, line) = (s.color, s.width_px.max(2), s.line);
+            anno.label(s.label.clone()).legend(move |(x, y)| {
+                let st = color.stroke_width(width);
+                match line {
+                    LineKind::Solid => PathElement::new(vec![(x, y), (x + 24, y)], st).into_dyn(),
+                    LineKind::Dashed => plotters::element::DashedPathElement::new(
+                        vec![(x, y), (x + 24, y)],
+                        7,
+                        4,
+                        st,
+                    )
+                    .into_dyn(),
+                }
+            });
+        }
+    }
+    let position = match panel.legend {
+        Legend::UpperRight => Some(SeriesLabelPosition::UpperRight),
+        Legend::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
+        Legend::LowerLeft => Some(SeriesLabelPosition::LowerLeft),
+        Legend::LowerRight => Some(SeriesLabelPosition::LowerRight),
+        Legend::Hidden => None,
+    };
+    if let (true, Some(position)) = (labelled, position) {
+        chart
+            .configure_series_labels()
+            .position(position)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .label_font(font(15))
+            .draw()
+            .map_err(&e)?;
+    }
+    Ok(())
+}
+
+/// Decimals that tell apart ticks about `span / n` apart.
+pub fn tick_decimals(span: f64, n: usize) -> usize {
+    let step = span.abs() / n.max(1) as f64;
+    if !(step > 0.0 && step.is_finite()) {
+        return 1;
+    }
+    (-(step.log10().floor())).clamp(0.0, 6.0) as usize
+}
+
+/// A tick label with `decimals` decimals, never "-0".
+pub fn tick_label(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
+}
+
+/// The finite points of a line, keeping a point only once it is at least 2 pixels (in `to_px`'s mapping) from the
+/// last kept one, and always the last: thick lines drawn through many points per pixel only draw noise.
+pub fn decimate(
+    points: &[(f64, f64)],
+    to_px: impl Fn((f64, f64)) -> (i32, i32),
+) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(points.len().min(4096));
+    let mut last_px: Option<(i32, i32)> = None;
+    let mut pending: Option<(f64, f64)> = None;
+    for &p in points {
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            continue;
+        }
+        let px = to_px(p);
+        match last_px {
+            Some(l) if (px.0 - l.0).abs() + (px.1 - l.1).abs() < 2 => pending = Some(p),
+            _ => {
+                out.push(p);
+                last_px = Some(px);
+                pending = None;
+            }
+        }
+    }
+    out.extend(pending);
+    out
+}
+
+/// Draws a figure's title and returns the area under it.
+pub fn titled<'a>(what: &str, area: &Area<'a>, title: &str) -> Result<Area<'a>, PlotError> {
+    if title.is_empty() {
+        return Ok(area.clone());
+    }
+    area.titled(title, font(24)).map_err(draw_err(what))
+}
+
+/// Draws the panels of `fig` stacked in `area`.
+pub fn draw_time_series(what: &str, area: &Area, fig: &TimeSeriesFigure) -> Result<(), PlotError> {
+    if fig.panels.is_empty() {
+        return Err(PlotError::Empty(what.to_string()));
+    }
+    let body = titled(what, area, &fig.title)?;
+    let x_range = fig.fitted_x_range();
+    let rows = body.split_evenly((fig.panels.len(), 1));
+    for (i, (panel, row)) in fig.panels.iter().zip(&rows).enumerate() {
+        let last = i + 1 == fig.panels.len();
+        draw_panel(
+            what,
+            row,
+            panel,
+            x_range,
+            &fig.windows,
+            &fig.markers,
+            last.then_some(fig.x_label.as_str()),
+        )?;
+    }
+    Ok(())
+}
+
+/// The PNG bytes of a time-series figure.
+pub fn time_series_png(what: &str, fig: &TimeSeriesFigure) -> Result<Vec<u8>, PlotError> {
+    render_png(what, fig.size_px, |root| draw_time_series(what, root, fig))
+}
+
+/// Renders a time-series figure and writes it to `path` atomically (temporary file, then rename).
+pub fn write_time_series(path: &Path, fig: &TimeSeriesFigure) -> Result<(), PlotError> {
+    let what = path.display().to_string();
+    let png = time_series_png(&what, fig)?;
+    write_atomic(path, &png)?;
+    Ok(())
+}
+
+/// Points (t, f(sample)) of a slice, for building series.
+pub fn points<T>(items: &[T], t: impl Fn(&T) -> f64, f: impl Fn(&T) -> f64) -> Vec<(f64, f64)> {
+    items.iter().map(|s| (t(s), f(s))).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tick_labels_have_enough_decimals_and_no_negative_zero() {
+        assert_eq!(tick_decimals(50.0, 12), 0);
+        assert_eq!(tick_decimals(0.6, 6), 1);
+        assert_eq!(tick_decimals(0.06, 6), 2);
+        assert_eq!(tick_label(-0.0001, 2), "0.00");
+        assert_eq!(tick_label(-0.25, 2), "-0.25");
+    }
+
+    #[test]
+    fn decimate_keeps_shape_and_the_last_point() {
+        let pts: Vec<(f64, f64)> = (0..1000).map(|i| (i as f64 * 0.001, 0.0)).collect();
+        // one pixel per 0.01: 1000 points over 100 px, keep one per 2 px
+        let d = decimate(&pts, |(x, y)| ((x * 100.0) as i32, (y * 100.0) as i32));
+        assert!(d.len() >= 50 && d.len() <= 52, "{}", d.len());
+        assert_eq!(d.last(), pts.last());
+        let with_nan = [(0.0, f64::NAN), (1.0, 1.0)];
+        assert_eq!(decimate(&with_nan, |_| (0, 0)), vec![(1.0, 1.0)]);
+    }
+}
