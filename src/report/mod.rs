@@ -96,6 +96,8 @@ pub struct UubWindow {
     pub estimation: BoundCheck,
     /// With δ = sup ‖F_d − F̂_d + F_applied − F_cmd‖: the whole mismatch the loop sees, the actuator's lag included.
     pub loop_mismatch: BoundCheck,
+    /// sup ‖F_applied − F_cmd‖: what the actuator's lag and saturation alone add.
+    pub actuator_mismatch_n: f64,
 }
 
 /// The check of the paper's uniformly-ultimately-bounded claim for one sliding-mode run.
@@ -191,6 +193,10 @@ pub fn uub_check(scenario: &Scenario, cr: &ControllerRun) -> Option<UubCheck> {
                 estimation: bound_check(&w, lambda, m, |s| {
                     (s.disturbance_n - s.disturbance_estimate_n).length()
                 }),
+                actuator_mismatch_n: w
+                    .iter()
+                    .map(|s| (s.force_applied_n - s.force_cmd_n).length())
+                    .fold(0.0, f64::max),
                 loop_mismatch: bound_check(&w, lambda, m, |s| {
                     (s.disturbance_n - s.disturbance_estimate_n + s.force_applied_n - s.force_cmd_n)
                         .length()
@@ -263,6 +269,23 @@ pub fn uub_blocks(uub: &[UubCheck]) -> Vec<Block> {
         .collect(),
         rows,
     });
+    if let Some(u) = uub.first() {
+        let g: Vec<&UubWindow> = u.windows.iter().filter(|w| w.name != "approach").collect();
+        for pair in g.windows(2) {
+            if pair[0].end_s > pair[1].start_s {
+                b.push(Block::Para(format!(
+                    "{}'s window ({:.2}–{:.2} s) runs into {}'s onset at {:.2} s, so its figures include the start \
+                     of {}.",
+                    pair[0].name,
+                    pair[0].start_s,
+                    pair[0].end_s,
+                    pair[1].name,
+                    pair[1].start_s,
+                    pair[1].name
+                )));
+            }
+        }
+    }
     for u in uub {
         let mut t = format!(
             "`{}` (m = {:.1} kg, λ_min(K_d) = {:.2} 1/s): ",
@@ -297,16 +320,21 @@ pub fn uub_blocks(uub: &[UubCheck]) -> Vec<Block> {
                 .filter(|w| !w.estimation.holds)
                 .map(|w| {
                     format!(
-                        "{} ({:.0} % of δ_d/(mλ))",
-                        w.name,
-                        100.0 * w.max_s_mps / w.estimation.bound_mps.max(1e-12)
+                        "{} ({:.0} % of δ_d/(mλ), where the actuator adds up to {:.1} N)",
+                        if w.name == "approach" {
+                            "the approach".to_string()
+                        } else {
+                            w.name.clone()
+                        },
+                        100.0 * w.max_s_mps / w.estimation.bound_mps.max(1e-12),
+                        w.actuator_mismatch_n
                     )
                 })
                 .collect();
             let _ = write!(
                 t,
-                "; with δ_d alone it is exceeded in {}: the actuator's lag, not the observer, is the larger part of \
-                 the mismatch there (compare the two δ columns).",
+                "; with δ_d alone it is exceeded in {}: the lag of the propulsion, sup ‖F_a − F_c‖, is left out \
+                 of the paper's ideal-actuator bound.",
                 over.join(", ")
             );
         }

@@ -348,6 +348,7 @@ pub fn encode_png(what: &str, w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, Plo
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        enc.set_compression(png::Compression::Best);
         let mut writer = enc.write_header().map_err(enc_err)?;
         writer.write_image_data(rgb).map_err(enc_err)?;
     }
