@@ -536,7 +536,6 @@ fn path_panel(
     what: &str,
     area: &Area,
     caption: &str,
-    runs: &[ControllerRun],
     nominal: &[DVec3],
     paths: &[(ControllerKind, Vec<DVec3>)],
     start: Option<DVec3>,
@@ -661,7 +660,6 @@ fn path_panel(
         .map_err(&e)?
         .label("deck target at touchdown")
         .legend(|(x, y)| EmptyElement::at((x + 12, y)) + Polygon::new(star(8.0), RED.filled()));
-    let _ = runs;
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperLeft)
@@ -722,7 +720,6 @@ fn trajectory_3d(
         what,
         &left,
         "Whole approach, world frame (the ship moves +x)",
-        runs,
         &nominal,
         &paths,
         main_samples.first().map(|s| s.position_m),
@@ -757,7 +754,6 @@ fn trajectory_3d(
         &format!(
             "ITP (from t = {t0:.0} s), ship's mean frame, origin at the target's mean position"
         ),
-        runs,
         &nominal_z,
         &paths_z,
         None,

@@ -606,4 +606,43 @@ mod tests {
         let with_nan = [(0.0, f64::NAN), (1.0, 1.0)];
         assert_eq!(decimate(&with_nan, |_| (0, 0)), vec![(1.0, 1.0)]);
     }
+
+    #[test]
+    fn a_time_series_figure_is_a_png_of_its_size_with_the_window_shaded() {
+        let pts: Vec<(f64, f64)> = (0..500)
+            .map(|i| (i as f64 * 0.02, (i as f64 * 0.02).sin()))
+            .collect();
+        let fig = TimeSeriesFigure {
+            title: "sine".into(),
+            panels: vec![Panel::new("y (m)", vec![Series::new("sin t", GREEN, pts)])],
+            windows: vec![Window::new("Gust 1", 2.0, 4.0)],
+            size_px: (640, 360),
+            ..TimeSeriesFigure::default()
+        };
+        let png = time_series_png("sine", &fig).unwrap();
+        let mut reader = png::Decoder::new(std::io::Cursor::new(png))
+            .read_info()
+            .unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!((info.width, info.height), (640, 360));
+        let px: Vec<&[u8]> = buf[..info.buffer_size()].chunks_exact(3).collect();
+        let n = px.len() as f64;
+        let shaded = px
+            .iter()
+            .filter(|p| p[0] > 245 && p[1] > 225 && p[1] < 245 && p[2] > 180 && p[2] < 215)
+            .count() as f64;
+        // the window spans a fifth of the 10 s axis of a panel that fills most of the picture
+        assert!(shaded / n > 0.05 && shaded / n < 0.25, "{}", shaded / n);
+        let green = px
+            .iter()
+            .filter(|p| p[1] > 120 && p[1] as i32 > p[0] as i32 + 50)
+            .count() as f64;
+        assert!(green / n > 0.002, "{}", green / n);
+        let empty = TimeSeriesFigure::default();
+        assert!(matches!(
+            time_series_png("empty", &empty),
+            Err(PlotError::Empty(_))
+        ));
+    }
 }
