@@ -24,6 +24,7 @@ pub mod metrics;
 pub mod output;
 pub mod reference;
 pub mod rng;
+pub mod report;
 pub mod scenario;
 pub mod ship;
 pub mod sim;
