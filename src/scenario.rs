@@ -14,8 +14,21 @@ use std::path::{Path, PathBuf};
 /// The paper's scenario, embedded in the binary (`--preset paper`).
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
 
+/// The sea-state-5 scenario: the paper's approach through moderate Dryden turbulence, the two gusts, the ship's
+/// airwake and a sea-state-5 deck (`--preset sea-state-5`).
+pub const SEA_STATE_5_TOML: &str = include_str!("../scenarios/sea-state-5.toml");
+
 /// Names of the built-in presets, in the order `--help` lists them.
-pub const PRESET_NAMES: &[&str] = &["paper"];
+pub const PRESET_NAMES: &[&str] = &["paper", "sea-state-5"];
+
+/// The TOML text of a built-in preset.
+pub fn preset_toml(name: &str) -> Option<&'static str> {
+    match name {
+        "paper" => Some(PAPER_TOML),
+        "sea-state-5" => Some(SEA_STATE_5_TOML),
+        _ => None,
+    }
+}
 
 /// One problem found in a scenario: where it is and what is allowed.
 #[derive(Debug, Clone, PartialEq)]
@@ -280,6 +293,113 @@ pub struct ShipConfig {
     /// Heave, pitch and roll.
     #[serde(default)]
     pub motion: ShipMotionConfig,
+    /// Heave, pitch and roll synthesised from a wave spectrum (added to `motion`'s sinusoids); none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea: Option<SeaConfig>,
+}
+
+/// Which wave spectrum `[ship.sea]` uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum WaveSpectrumKind {
+    /// ITTC two-parameter / Pierson–Moskowitz (Bretschneider) in Hs and T0.
+    #[default]
+    #[serde(rename = "pierson-moskowitz", alias = "ittc")]
+    PiersonMoskowitz,
+    /// JONSWAP (fetch-limited), with peak enhancement `gamma`.
+    #[serde(rename = "jonswap")]
+    Jonswap,
+}
+
+/// One motion's response amplitude operator: a damped second-order oscillator in the encounter frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RaoConfig {
+    /// Undamped natural period of the motion.
+    pub natural_period_s: f64,
+    /// Damping ratio ζ.
+    pub damping_ratio: f64,
+    /// Static gain on the excitation (heave: m/m; pitch and roll: rad of motion per rad of wave slope).
+    pub gain: f64,
+}
+
+fn default_heave_rao() -> RaoConfig {
+    RaoConfig {
+        natural_period_s: 6.5,
+        damping_ratio: 0.35,
+        gain: 0.9,
+    }
+}
+fn default_pitch_rao() -> RaoConfig {
+    RaoConfig {
+        natural_period_s: 6.0,
+        damping_ratio: 0.4,
+        gain: 0.45,
+    }
+}
+fn default_roll_rao() -> RaoConfig {
+    RaoConfig {
+        natural_period_s: 10.0,
+        damping_ratio: 0.15,
+        gain: 1.0,
+    }
+}
+fn default_gamma() -> f64 {
+    3.3
+}
+fn default_wave_direction() -> f64 {
+    135.0
+}
+fn default_components() -> usize {
+    64
+}
+
+/// `[ship.sea]`: a seaway given by a spectrum, and the ship's response to it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeaConfig {
+    /// `pierson-moskowitz` (alias `ittc`) or `jonswap`.
+    #[serde(default)]
+    pub spectrum: WaveSpectrumKind,
+    /// Sea-state number 2–9, giving Hs and T0 from the table in [`crate::sea::SEA_STATES`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea_state: Option<u8>,
+    /// Significant wave height (overrides the sea state's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub significant_height_m: Option<f64>,
+    /// Modal (peak) period T0 (overrides the sea state's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_period_s: Option<f64>,
+    /// JONSWAP peak enhancement γ.
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    /// Direction the waves come from relative to the ship's course: 180 head seas, 90 beam, 0 following.
+    #[serde(default = "default_wave_direction")]
+    pub wave_direction_deg: f64,
+    /// Number of wave components in the synthesis.
+    #[serde(default = "default_components")]
+    pub components: usize,
+    /// Seed of the random wave frequencies and phases (its own, so one sea can be flown through many turbulences).
+    #[serde(default)]
+    pub seed: u64,
+    /// Heave RAO.
+    #[serde(default = "default_heave_rao")]
+    pub heave_rao: RaoConfig,
+    /// Pitch RAO.
+    #[serde(default = "default_pitch_rao")]
+    pub pitch_rao: RaoConfig,
+    /// Roll RAO.
+    #[serde(default = "default_roll_rao")]
+    pub roll_rao: RaoConfig,
+}
+
+impl SeaConfig {
+    /// Hs and T0: the explicit values, else the sea state's; `None` if neither gives both.
+    pub fn hs_t0(&self) -> Option<(f64, f64)> {
+        let table = self.sea_state.and_then(crate::sea::sea_state);
+        let hs = self.significant_height_m.or(table.map(|t| t.0))?;
+        let t0 = self.peak_period_s.or(table.map(|t| t.1))?;
+        Some((hs, t0))
+    }
 }
 
 /// `[approach]`: the reference trajectory.
@@ -415,6 +535,95 @@ pub struct WindConfig {
     /// Discrete gusts.
     #[serde(default)]
     pub gusts: Vec<GustConfig>,
+    /// Continuous turbulence (Dryden or von Kármán) along the vehicle's path; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turbulence: Option<TurbulenceConfig>,
+    /// The ship's steady airwake behind the hangar; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub airwake: Option<AirwakeConfig>,
+}
+
+/// Which continuous turbulence model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TurbulenceModel {
+    /// Dryden (MIL-F-8785C rational spectra).
+    #[serde(rename = "dryden")]
+    Dryden,
+    /// von Kármán through the MIL-HDBK-1797 rational approximating filters.
+    #[serde(rename = "von-karman")]
+    VonKarman,
+}
+
+/// A named turbulence intensity (MIL-F-8785C): W20 = 15, 30, 45 kt at low altitude.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TurbulenceIntensity {
+    /// W20 = 15 kt; 10⁻² exceedance above 2000 ft.
+    #[serde(rename = "light")]
+    Light,
+    /// W20 = 30 kt; 10⁻³ exceedance above 2000 ft.
+    #[serde(rename = "moderate")]
+    Moderate,
+    /// W20 = 45 kt; 10⁻⁵ exceedance above 2000 ft.
+    #[serde(rename = "severe")]
+    Severe,
+}
+
+fn default_min_airspeed() -> f64 {
+    1.0
+}
+fn default_min_altitude() -> f64 {
+    3.048
+}
+
+/// `[wind.turbulence]`: continuous turbulence. Give exactly one of `intensity` and `sigma_mps`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceConfig {
+    /// `dryden` or `von-karman`.
+    pub model: TurbulenceModel,
+    /// `light`, `moderate` or `severe`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intensity: Option<TurbulenceIntensity>,
+    /// σ_w at low altitude (σ_u = σ_v follow the standard's ratio), and σ of all components above 2000 ft.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_mps: Option<f64>,
+    /// Floor on the airspeed the filters use, so they stay defined in hover.
+    #[serde(default = "default_min_airspeed")]
+    pub min_airspeed_mps: f64,
+    /// Floor on the height above the sea (10 ft, as MIL-HDBK-1797).
+    #[serde(default = "default_min_altitude")]
+    pub min_altitude_m: f64,
+}
+
+fn default_deficit() -> f64 {
+    0.3
+}
+fn default_downwash() -> f64 {
+    0.1
+}
+fn default_decay_heights() -> f64 {
+    2.0
+}
+fn default_height_scale() -> f64 {
+    1.0
+}
+
+/// `[wind.airwake]`: the steady burble behind the hangar, scaled by the wind over the deck.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirwakeConfig {
+    /// Velocity deficit at the deck just aft of the hangar, as a fraction of the wind over the deck.
+    #[serde(default = "default_deficit")]
+    pub deficit_fraction: f64,
+    /// Downwash at the deck just aft of the hangar, as a fraction of the wind over the deck.
+    #[serde(default = "default_downwash")]
+    pub downwash_fraction: f64,
+    /// e-folding distance aft of the hangar, in hangar heights.
+    #[serde(default = "default_decay_heights")]
+    pub decay_length_hangar_heights: f64,
+    /// e-folding height above the deck, in hangar heights.
+    #[serde(default = "default_height_scale")]
+    pub height_scale_hangar_heights: f64,
 }
 
 /// `[touchdown]`: limits that decide the outcome.
@@ -505,6 +714,105 @@ fn fmt_value(v: f64) -> String {
 }
 
 impl Scenario {
+    fn validate_environment(&self, c: &mut Checker) {
+        if let Some(t) = &self.wind.turbulence {
+            match (t.intensity, t.sigma_mps) {
+                (Some(_), Some(s)) => c.push(
+                    "wind.turbulence.sigma_mps",
+                    s,
+                    "absent when wind.turbulence.intensity is given (give one of the two)",
+                ),
+                (None, None) => c.errors.push(FieldError {
+                    path: "wind.turbulence.intensity".into(),
+                    value: "(missing)".into(),
+                    allowed: "one of \"light\", \"moderate\", \"severe\", or give wind.turbulence.sigma_mps"
+                        .into(),
+                }),
+                (None, Some(s)) => c.range("wind.turbulence.sigma_mps", s, 0.0, 20.0),
+                (Some(_), None) => {}
+            }
+            c.range(
+                "wind.turbulence.min_airspeed_mps",
+                t.min_airspeed_mps,
+                0.1,
+                50.0,
+            );
+            c.range("wind.turbulence.min_altitude_m", t.min_altitude_m, 0.5, 100.0);
+        }
+        if let Some(a) = &self.wind.airwake {
+            c.range("wind.airwake.deficit_fraction", a.deficit_fraction, 0.0, 1.0);
+            c.range("wind.airwake.downwash_fraction", a.downwash_fraction, 0.0, 1.0);
+            c.range(
+                "wind.airwake.decay_length_hangar_heights",
+                a.decay_length_hangar_heights,
+                0.1,
+                20.0,
+            );
+            c.range(
+                "wind.airwake.height_scale_hangar_heights",
+                a.height_scale_hangar_heights,
+                0.1,
+                20.0,
+            );
+        }
+        if let Some(sea) = &self.ship.sea {
+            if let Some(n) = sea.sea_state {
+                if crate::sea::sea_state(n).is_none() {
+                    c.push("ship.sea.sea_state", n as f64, "a whole number in [2, 9]");
+                }
+            }
+            if let Some(h) = sea.significant_height_m {
+                c.range("ship.sea.significant_height_m", h, 0.01, 20.0);
+            }
+            if let Some(t) = sea.peak_period_s {
+                c.range("ship.sea.peak_period_s", t, 2.0, 30.0);
+            }
+            if sea.sea_state.is_none()
+                && (sea.significant_height_m.is_none() || sea.peak_period_s.is_none())
+            {
+                c.errors.push(FieldError {
+                    path: "ship.sea".into(),
+                    value: "(no sea state)".into(),
+                    allowed: "given with `sea_state` (2-9) or with both `significant_height_m` and `peak_period_s`"
+                        .into(),
+                });
+            }
+            c.range("ship.sea.gamma", sea.gamma, 1.0, 10.0);
+            c.range(
+                "ship.sea.wave_direction_deg",
+                sea.wave_direction_deg,
+                -360.0,
+                360.0,
+            );
+            if !(1..=1024).contains(&sea.components) {
+                c.push(
+                    "ship.sea.components",
+                    sea.components as f64,
+                    "a whole number in [1, 1024]",
+                );
+            }
+            for (name, r) in [
+                ("heave_rao", &sea.heave_rao),
+                ("pitch_rao", &sea.pitch_rao),
+                ("roll_rao", &sea.roll_rao),
+            ] {
+                c.range(
+                    &format!("ship.sea.{name}.natural_period_s"),
+                    r.natural_period_s,
+                    0.5,
+                    60.0,
+                );
+                c.range(
+                    &format!("ship.sea.{name}.damping_ratio"),
+                    r.damping_ratio,
+                    0.01,
+                    5.0,
+                );
+                c.range(&format!("ship.sea.{name}.gain"), r.gain, 0.0, 5.0);
+            }
+        }
+    }
+
     /// Parses and validates scenario text. `origin` names the file (or preset) in messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
@@ -533,6 +841,10 @@ impl Scenario {
     pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
         match name {
             "paper" => Scenario::from_toml_str(PAPER_TOML, "preset paper (scenarios/paper.toml)"),
+            "sea-state-5" => Scenario::from_toml_str(
+                SEA_STATE_5_TOML,
+                "preset sea-state-5 (scenarios/sea-state-5.toml)",
+            ),
             _ => Err(ScenarioError::UnknownPreset {
                 name: name.to_string(),
             }),
@@ -840,6 +1152,8 @@ impl Scenario {
             self.touchdown.max_sink_rate_mps,
             20.0,
         );
+
+        self.validate_environment(&mut c);
 
         if c.errors.is_empty() {
             Ok(())

@@ -162,6 +162,7 @@ pub struct ShipMotion {
     heading_rad: f64,
     velocity_mps: DVec3,
     origin0_m: DVec3,
+    sea: Option<crate::sea::SeaMotion>,
     /// The geometry (target in the ship frame).
     pub geometry: ShipGeometry,
 }
@@ -172,6 +173,15 @@ fn sum_sinusoids(t: f64, terms: impl Iterator<Item = (f64, f64, f64)>) -> Jet {
         let w = 2.0 * PI / period;
         let arg = Jet::new(w * t + phase_rad, w, 0.0);
         acc = acc + arg.sin().scale(amp);
+    }
+    acc
+}
+
+fn sum_components(t: f64, terms: &[crate::sea::Component]) -> Jet {
+    let mut acc = Jet::constant(0.0);
+    for c in terms {
+        let arg = Jet::new(c.omega_radps * t + c.phase_rad, c.omega_radps, 0.0);
+        acc = acc + arg.cos().scale(c.amplitude);
     }
     acc
 }
@@ -193,8 +203,17 @@ impl ShipMotion {
             heading_rad,
             velocity_mps,
             origin0_m,
+            sea: c
+                .sea
+                .as_ref()
+                .map(|sea| crate::sea::SeaMotion::synthesise(c, sea, crate::sea::G_MPS2)),
             geometry,
         }
+    }
+
+    /// The spectral (seaway) part of the motion, if the ship has a `[ship.sea]` section.
+    pub fn sea_motion(&self) -> Option<&crate::sea::SeaMotion> {
+        self.sea.as_ref()
     }
 
     /// The ship's mean (translating, unrotated, unheaved) velocity over the ground.
@@ -235,7 +254,14 @@ impl ShipMotion {
                 )
             }),
         );
-        (heave, pitch, roll)
+        match &self.sea {
+            None => (heave, pitch, roll),
+            Some(sea) => (
+                heave + sum_components(t, &sea.heave),
+                pitch + sum_components(t, &sea.pitch),
+                roll + sum_components(t, &sea.roll),
+            ),
+        }
     }
 
     fn frame_jets(&self, t: f64) -> (Jet3, JetMat3, (Jet, Jet, Jet)) {

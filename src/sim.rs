@@ -252,7 +252,7 @@ impl Sim {
         let params = UavParams::from_config(&s.uav);
         let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
         let reference = Reference::new(&s, &ship);
-        let wind = WindField::from_config(&s.wind);
+        let wind = WindField::for_scenario(&s, &ship);
         let dt_s = 1.0 / s.simulation.physics_rate_hz;
         let steps_per_control = s.steps_per_control() as u64;
         let control_dt = dt_s * steps_per_control as f64;
@@ -445,8 +445,7 @@ impl Sim {
         self.applied_count += 1;
 
         let v_air = uav.velocity_mps - self.last_wind_mps;
-        self.wind
-            .advance(t, self.dt_s, uav.position_m, v_air.length());
+        self.wind.advance_air(t, self.dt_s, uav.position_m, v_air);
         let wind = self.wind.velocity_mps(t, uav.position_m);
         let drag = vehicle::drag_force_n(
             uav.world_from_body,

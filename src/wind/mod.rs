@@ -4,9 +4,15 @@
 //! (turbulence shaping filters) advance it in [`Wind::advance`], once per physics step, before they are asked. The
 //! wind acts on the UAV only as a physical force: drag on the air-relative velocity (see [`crate::vehicle`]).
 
+pub mod airwake;
+pub mod dryden;
 mod gust;
+pub mod vonkarman;
 
+pub use airwake::ShipAirwake;
+pub use dryden::DrydenTurbulence;
 pub use gust::OneMinusCosineGust;
+pub use vonkarman::VonKarmanTurbulence;
 
 use crate::scenario::WindConfig;
 use glam::DVec3;
@@ -18,6 +24,11 @@ pub trait Wind: Send + Sync {
     /// Advances internal state to `t_s + dt_s` for a vehicle at `position_m` flying at `airspeed_mps`
     /// (stateless models do nothing).
     fn advance(&mut self, _t_s: f64, _dt_s: f64, _position_m: DVec3, _airspeed_mps: f64) {}
+    /// Like [`Wind::advance`], with the vehicle's air-relative velocity as a vector (world frame), for models whose
+    /// axes follow the flight path (turbulence). The default forwards its norm to [`Wind::advance`].
+    fn advance_air(&mut self, t_s: f64, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
+        self.advance(t_s, dt_s, position_m, air_velocity_mps.length());
+    }
 }
 
 /// A uniform, constant wind.
@@ -56,6 +67,30 @@ impl WindField {
         WindField { parts, gusts }
     }
 
+    /// The whole wind of a scenario: `[wind]`'s steady wind and gusts, then its turbulence (seeded by
+    /// `simulation.seed`) and the ship's airwake (which moves with `ship`), where the scenario has them.
+    pub fn for_scenario(s: &crate::scenario::Scenario, ship: &crate::ship::ShipMotion) -> WindField {
+        use crate::scenario::TurbulenceModel;
+        let mut field = WindField::from_config(&s.wind);
+        if let Some(t) = &s.wind.turbulence {
+            let sea = ship.sea_level_m();
+            let seed = s.simulation.seed;
+            match t.model {
+                TurbulenceModel::Dryden => {
+                    field.push(Box::new(DrydenTurbulence::from_config(t, sea, seed)))
+                }
+                TurbulenceModel::VonKarman => {
+                    field.push(Box::new(VonKarmanTurbulence::from_config(t, sea, seed)))
+                }
+            }
+        }
+        if let Some(a) = &s.wind.airwake {
+            let steady = DVec3::from_array(s.wind.steady_mps);
+            field.push(Box::new(ShipAirwake::new(a, ship, steady)));
+        }
+        field
+    }
+
     /// Adds a model to the sum.
     pub fn push(&mut self, wind: Box<dyn Wind>) {
         self.parts.push(wind);
@@ -77,6 +112,11 @@ impl Wind for WindField {
     fn advance(&mut self, t_s: f64, dt_s: f64, position_m: DVec3, airspeed_mps: f64) {
         for w in &mut self.parts {
             w.advance(t_s, dt_s, position_m, airspeed_mps);
+        }
+    }
+    fn advance_air(&mut self, t_s: f64, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
+        for w in &mut self.parts {
+            w.advance_air(t_s, dt_s, position_m, air_velocity_mps);
         }
     }
 }

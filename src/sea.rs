@@ -1,0 +1,289 @@
+//! The seaway and the ship's response to it: wave spectra (ITTC / Pierson–Moskowitz and JONSWAP, from Hs and the
+//! modal period T0 or a sea-state number), encounter frequencies, simple response amplitude operators (RAOs), and the
+//! synthesis of heave, pitch and roll as sums of sinusoids with seeded random phases.
+//!
+//! **Spectra** (one-sided over ω ≥ 0 rad/s, `ω_p = 2π/T0`):
+//! ITTC two-parameter (Bretschneider, a Pierson–Moskowitz form in Hs and T0):
+//! `S(ω) = 5/16 Hs² ω_p⁴ ω⁻⁵ exp(−5/4 (ω_p/ω)⁴)`, which integrates to `Hs²/16` and peaks at `ω_p`.
+//! JONSWAP: `S_J(ω) = C(γ) S(ω) γ^{exp(−(ω − ω_p)² / (2 σ² ω_p²))}`, σ = 0.07 below ω_p and 0.09 above, with the
+//! normalising `C(γ)` computed by quadrature so it also integrates to `Hs²/16` (close to `1 − 0.287 ln γ`).
+//!
+//! **Encounter.** A ship at speed U meeting waves of frequency ω from the relative direction β (0° following seas,
+//! 90° beam seas from starboard, 180° head seas) sees them at `ω_e = ω − ω² U cos β / g` (deep water, k = ω²/g).
+//!
+//! **RAOs** (a documented simple model, per unit wave amplitude): each motion is a damped second-order oscillator in
+//! the encounter frequency, `D(ω_e) = 1 / ((1 − r²)² + (2ζr)²)^{1/2}` with `r = ω_e / ω_n`, phase lag
+//! `atan2(2ζr, 1 − r²)`, driven by heave `gain · e^{−k d}` (m/m, d the draft: the pressure's decay with depth), pitch
+//! `gain · k |cos β|` and roll `gain · k |sin β|` (rad/m: the wave slope seen along and across the ship).
+//!
+//! **Synthesis.** `N` components in equal bins over `[0.5 ω_p, 3.5 ω_p]` (99 % of the spectrum's energy), each at a
+//! seeded random frequency inside its bin with amplitude `√(2 S(ω) Δω)` and a seeded random phase; the motion is
+//! `Σ |RAO| a cos(ω_e t + φ − ε)`. Components whose encounter period exceeds 120 s (following seas near
+//! `ω = g / (U cos β)`) are left out.
+
+use crate::rng::{Rng, STREAM_SEA};
+use crate::scenario::{RaoConfig, SeaConfig, ShipConfig, WaveSpectrumKind};
+use std::f64::consts::PI;
+
+/// Standard gravity, used for the deep-water dispersion relation `k = ω²/g` of the waves.
+pub const G_MPS2: f64 = 9.80665;
+
+/// Mean significant wave height and most probable modal period of sea states 2–9 (open ocean, North Atlantic:
+/// NATO STANAG 4194 / Lee & Bales).
+pub const SEA_STATES: [(u8, f64, f64); 8] = [
+    (2, 0.3, 7.5),
+    (3, 0.88, 7.5),
+    (4, 1.88, 8.8),
+    (5, 3.25, 9.7),
+    (6, 5.0, 12.4),
+    (7, 7.5, 15.0),
+    (8, 11.5, 16.4),
+    (9, 14.0, 20.0),
+];
+
+/// Hs (m) and T0 (s) of a sea state, if it is in the table.
+pub fn sea_state(number: u8) -> Option<(f64, f64)> {
+    SEA_STATES
+        .iter()
+        .find(|s| s.0 == number)
+        .map(|s| (s.1, s.2))
+}
+
+/// ITTC / Pierson–Moskowitz (Bretschneider) spectrum in Hs and the modal period, m² per rad/s.
+pub fn pierson_moskowitz(omega_radps: f64, hs_m: f64, t0_s: f64) -> f64 {
+    if omega_radps <= 0.0 {
+        return 0.0;
+    }
+    let wp = 2.0 * PI / t0_s;
+    let r4 = (wp / omega_radps).powi(4);
+    5.0 / 16.0 * hs_m * hs_m * r4 / omega_radps * (-1.25 * r4).exp()
+}
+
+fn jonswap_shape(omega_radps: f64, t0_s: f64, gamma: f64) -> f64 {
+    let wp = 2.0 * PI / t0_s;
+    let sigma = if omega_radps <= wp { 0.07 } else { 0.09 };
+    let r = (-(omega_radps - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp();
+    gamma.powf(r)
+}
+
+/// Integral of `f` over [a, b] by composite Simpson with `n` (even) panels.
+pub fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let n = n + n % 2;
+    let h = (b - a) / n as f64;
+    let mut s = f(a) + f(b);
+    for i in 1..n {
+        s += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
+
+/// The JONSWAP normalising factor C(γ) that makes the spectrum integrate to Hs²/16.
+pub fn jonswap_normalisation(gamma: f64) -> f64 {
+    // the shape depends on ω/ω_p only: integrate at T0 = 2π (ω_p = 1), Hs = 4 (m0 = 1)
+    let m0 = simpson(
+        |w| pierson_moskowitz(w, 4.0, 2.0 * PI) * jonswap_shape(w, 2.0 * PI, gamma),
+        0.05,
+        20.0,
+        20000,
+    );
+    1.0 / m0
+}
+
+/// A wave spectrum with its parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaveSpectrum {
+    /// Which form.
+    pub kind: WaveSpectrumKind,
+    /// Significant wave height.
+    pub hs_m: f64,
+    /// Modal (peak) period.
+    pub t0_s: f64,
+    /// JONSWAP peak enhancement γ.
+    pub gamma: f64,
+    norm: f64,
+}
+
+impl WaveSpectrum {
+    /// A spectrum of the given form.
+    pub fn new(kind: WaveSpectrumKind, hs_m: f64, t0_s: f64, gamma: f64) -> WaveSpectrum {
+        let norm = match kind {
+            WaveSpectrumKind::PiersonMoskowitz => 1.0,
+            WaveSpectrumKind::Jonswap => jonswap_normalisation(gamma),
+        };
+        WaveSpectrum {
+            kind,
+            hs_m,
+            t0_s,
+            gamma,
+            norm,
+        }
+    }
+
+    /// From a scenario's `[ship.sea]` section (validation guarantees Hs and T0 are known).
+    pub fn from_config(c: &SeaConfig) -> WaveSpectrum {
+        let (hs, t0) = c.hs_t0().unwrap_or((3.25, 9.7));
+        WaveSpectrum::new(c.spectrum, hs, t0, c.gamma)
+    }
+
+    /// Peak frequency 2π / T0.
+    pub fn peak_radps(&self) -> f64 {
+        2.0 * PI / self.t0_s
+    }
+
+    /// S(ω), m² per rad/s.
+    pub fn density(&self, omega_radps: f64) -> f64 {
+        let pm = pierson_moskowitz(omega_radps, self.hs_m, self.t0_s);
+        match self.kind {
+            WaveSpectrumKind::PiersonMoskowitz => pm,
+            WaveSpectrumKind::Jonswap => {
+                self.norm * pm * jonswap_shape(omega_radps, self.t0_s, self.gamma)
+            }
+        }
+    }
+}
+
+/// Encounter frequency of waves of frequency `omega_radps` met at relative direction `beta_rad` (0 following,
+/// π head seas) by a ship at `speed_mps` (deep water).
+pub fn encounter_frequency(omega_radps: f64, speed_mps: f64, beta_rad: f64, g_mps2: f64) -> f64 {
+    omega_radps - omega_radps * omega_radps * speed_mps * beta_rad.cos() / g_mps2
+}
+
+/// Which motion an RAO is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dof {
+    /// Heave (m per m of wave amplitude).
+    Heave,
+    /// Pitch (rad per m).
+    Pitch,
+    /// Roll (rad per m).
+    Roll,
+}
+
+/// Magnitude and phase lag of a motion's RAO at wave frequency ω and encounter frequency ω_e.
+pub fn rao(
+    dof: Dof,
+    c: &RaoConfig,
+    omega_radps: f64,
+    omega_e_radps: f64,
+    beta_rad: f64,
+    draft_m: f64,
+    g_mps2: f64,
+) -> (f64, f64) {
+    let k = omega_radps * omega_radps / g_mps2;
+    let excitation = match dof {
+        Dof::Heave => (-k * draft_m).exp(),
+        Dof::Pitch => k * beta_rad.cos().abs(),
+        Dof::Roll => k * beta_rad.sin().abs(),
+    };
+    let r = omega_e_radps.abs() * c.natural_period_s / (2.0 * PI);
+    let re = 1.0 - r * r;
+    let im = 2.0 * c.damping_ratio * r;
+    let amp = c.gain * excitation / (re * re + im * im).sqrt();
+    (amp, im.atan2(re))
+}
+
+/// One sinusoid of a synthesised motion: `amplitude · cos(ω t + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Component {
+    /// Amplitude (m or rad).
+    pub amplitude: f64,
+    /// Encounter frequency (rad/s, > 0).
+    pub omega_radps: f64,
+    /// Phase (rad).
+    pub phase_rad: f64,
+}
+
+/// The ship's heave, pitch and roll in a seaway, as sums of sinusoids.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SeaMotion {
+    /// Heave components (m).
+    pub heave: Vec<Component>,
+    /// Pitch components (rad, positive bow down).
+    pub pitch: Vec<Component>,
+    /// Roll components (rad, positive starboard down).
+    pub roll: Vec<Component>,
+    /// The wave elevation at the ship's origin (m), for plots.
+    pub waves: Vec<Component>,
+}
+
+/// Frequency band of the synthesis, in multiples of ω_p.
+pub const BAND: (f64, f64) = (0.5, 3.5);
+/// Components with a longer encounter period are left out.
+pub const MAX_ENCOUNTER_PERIOD_S: f64 = 120.0;
+
+impl SeaMotion {
+    /// Synthesises the motion of the ship `ship` in the seaway of its `[ship.sea]` section.
+    pub fn synthesise(ship: &ShipConfig, sea: &SeaConfig, g_mps2: f64) -> SeaMotion {
+        let spectrum = WaveSpectrum::from_config(sea);
+        let mut rng = Rng::derive(sea.seed, STREAM_SEA);
+        let wp = spectrum.peak_radps();
+        let (lo, hi) = (BAND.0 * wp, BAND.1 * wp);
+        let n = sea.components.max(1);
+        let dw = (hi - lo) / n as f64;
+        let beta = sea.wave_direction_deg.to_radians();
+        let mut out = SeaMotion::default();
+        for i in 0..n {
+            let omega = lo + (i as f64 + rng.uniform()) * dw;
+            let phase = rng.uniform_in(-PI, PI);
+            let a = (2.0 * spectrum.density(omega) * dw).sqrt();
+            let we = encounter_frequency(omega, ship.speed_mps, beta, g_mps2);
+            if we.abs() < 2.0 * PI / MAX_ENCOUNTER_PERIOD_S {
+                continue;
+            }
+            // cos(ω_e t + φ) with ω_e < 0 is cos(|ω_e| t − φ)
+            let sign = we.signum();
+            out.waves.push(Component {
+                amplitude: a,
+                omega_radps: we.abs(),
+                phase_rad: sign * phase,
+            });
+            for (dof, cfg, list) in [
+                (Dof::Heave, &sea.heave_rao, &mut out.heave),
+                (Dof::Pitch, &sea.pitch_rao, &mut out.pitch),
+                (Dof::Roll, &sea.roll_rao, &mut out.roll),
+            ] {
+                let (amp, lag) = rao(dof, cfg, omega, we, beta, ship.draft_m, g_mps2);
+                list.push(Component {
+                    amplitude: amp * a,
+                    omega_radps: we.abs(),
+                    phase_rad: sign * phase - lag,
+                });
+            }
+        }
+        out
+    }
+
+    /// Significant amplitude (2 × standard deviation) of a synthesised motion.
+    pub fn significant_amplitude(components: &[Component]) -> f64 {
+        2.0 * (components
+            .iter()
+            .map(|c| 0.5 * c.amplitude * c.amplitude)
+            .sum::<f64>())
+        .sqrt()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sea_state_five_is_in_the_table() {
+        assert_eq!(sea_state(5), Some((3.25, 9.7)));
+        assert_eq!(sea_state(1), None);
+    }
+
+    #[test]
+    fn rao_is_static_gain_at_low_frequency_and_peaks_at_resonance() {
+        let c = RaoConfig {
+            natural_period_s: 10.0,
+            damping_ratio: 0.1,
+            gain: 1.0,
+        };
+        let wn = 2.0 * PI / 10.0;
+        let (a, lag) = rao(Dof::Roll, &c, wn, wn, PI / 2.0, 0.0, 9.81);
+        let k = wn * wn / 9.81;
+        assert!((a - k / 0.2).abs() < 1e-12, "{a}");
+        assert!((lag - PI / 2.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,438 @@
+//! Continuous turbulence of MIL-F-8785C (and MIL-HDBK-1797) in its Dryden form: the turbulence scale lengths and
+//! intensities as functions of altitude, the analytic spectra, and seeded shaping filters discretised exactly.
+//!
+//! **Convention (1×L, MIL-F-8785C).** Below 1000 ft: `L_w = h`, `L_u = L_v = h / (0.177 + 0.000823 h)^1.2` (ft),
+//! `σ_w = 0.1 W20`, `σ_u = σ_v = σ_w / (0.177 + 0.000823 h)^0.4`, with `W20` = 15 / 30 / 45 kt for light / moderate
+//! / severe. Above 2000 ft: `L_u = L_v = L_w = 1750 ft` and `σ_u = σ_v = σ_w` from the probability-of-exceedance
+//! curves of MIL-F-8785C Figure 7 (light 10⁻², moderate 10⁻³, severe 10⁻⁵). In between, lengths and intensities are
+//! interpolated linearly in altitude. The spectra are the MIL-F-8785C forms in these lengths (MIL-HDBK-1797 writes the
+//! same spectra with halved lengths `L_v = L_u/2`, `L_w = h/2` and `2L` in the formulas; the two are identical).
+//!
+//! One-sided PSDs over ω ≥ 0 (rad/s) at airspeed V (Taylor's frozen field, Ω = ω/V):
+//! `Φ_u(ω) = σ_u² (2 L_u / πV) / (1 + (L_u ω/V)²)`,
+//! `Φ_v(ω) = σ_v² (L_v / πV) (1 + 3 (L_v ω/V)²) / (1 + (L_v ω/V)²)²` (and `w` with `L_w`, `σ_w`).
+//!
+//! **Frame.** The air mass's turbulence axes at low altitude: `u` along the horizontal projection of the vehicle's
+//! air-relative velocity (the relative mean wind), `w` vertical (up), `v = ẑ × û` to its left. The filters run in
+//! time along the vehicle's path with `V = max(|v_air|, min_airspeed)` and `h = max(height above the sea,
+//! min_altitude)`, so they stay defined in hover; when the horizontal airspeed is below the floor the axes keep their
+//! last direction. The gust is rotated to the world frame and added to the `Wind` sum.
+//!
+//! **Discretisation.** Exact for the sampled process (not a hold of the input): the first-order `u` filter is
+//! `x ← e^{−x} x + √(1 − e^{−2x}) n` with `x = V dt / L`, and the second-order `v`, `w` filters, written as two
+//! cascaded first-order lags of unit-variance white noise, step with their exact transition matrix and the exact
+//! covariance of the noise integrated over the step (closed form, by series for small steps). The states are scaled
+//! so their stationary distribution does not depend on `V / L`: a change of airspeed or altitude changes the
+//! correlation time, never the variance.
+
+use super::Wind;
+use crate::rng::{Rng, STREAM_TURBULENCE};
+use crate::scenario::{TurbulenceConfig, TurbulenceIntensity};
+use glam::DVec3;
+use std::f64::consts::PI;
+
+/// Feet to metres.
+pub const FT_M: f64 = 0.3048;
+/// Knots to metres per second.
+pub const KT_MPS: f64 = 1852.0 / 3600.0;
+
+/// How strong the turbulence is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Severity {
+    /// A named intensity: W20 = 15 / 30 / 45 kt at low altitude, and the 10⁻² / 10⁻³ / 10⁻⁵ curves above.
+    Named(TurbulenceIntensity),
+    /// σ_w at low altitude (σ_u = σ_v follow the standard's ratio); σ of all three above 2000 ft.
+    SigmaW(f64),
+}
+
+impl Severity {
+    /// From a scenario's `[wind.turbulence]` section (validation guarantees one of the two is set).
+    pub fn from_config(c: &TurbulenceConfig) -> Severity {
+        match (c.intensity, c.sigma_mps) {
+            (_, Some(s)) => Severity::SigmaW(s),
+            (Some(i), None) => Severity::Named(i),
+            (None, None) => Severity::Named(TurbulenceIntensity::Moderate),
+        }
+    }
+}
+
+/// The wind speed at 20 ft of a named intensity.
+pub fn w20_mps(i: TurbulenceIntensity) -> f64 {
+    KT_MPS
+        * match i {
+            TurbulenceIntensity::Light => 15.0,
+            TurbulenceIntensity::Moderate => 30.0,
+            TurbulenceIntensity::Severe => 45.0,
+        }
+}
+
+/// MIL-F-8785C Figure 7: altitudes (ft) of the probability-of-exceedance table.
+const POE_ALT_FT: [f64; 12] = [
+    500.0, 1750.0, 3750.0, 7500.0, 15000.0, 25000.0, 35000.0, 45000.0, 55000.0, 65000.0, 75000.0,
+    80000.0,
+];
+/// σ (ft/s) on the 10⁻² (light), 10⁻³ (moderate) and 10⁻⁵ (severe) curves.
+const POE_SIGMA_FTPS: [[f64; 12]; 3] = [
+    [6.6, 6.9, 7.4, 6.7, 4.6, 2.7, 0.4, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [8.6, 9.6, 10.6, 10.1, 8.0, 6.6, 5.0, 4.2, 2.7, 0.0, 0.0, 0.0],
+    [
+        15.6, 17.6, 23.0, 23.6, 22.1, 20.0, 16.0, 15.1, 12.1, 7.9, 6.2, 5.1,
+    ],
+];
+
+fn poe_sigma_mps(i: TurbulenceIntensity, h_ft: f64) -> f64 {
+    let row = &POE_SIGMA_FTPS[match i {
+        TurbulenceIntensity::Light => 0,
+        TurbulenceIntensity::Moderate => 1,
+        TurbulenceIntensity::Severe => 2,
+    }];
+    let h = h_ft.clamp(POE_ALT_FT[0], POE_ALT_FT[11]);
+    let k = POE_ALT_FT.windows(2).position(|w| h <= w[1]).unwrap_or(10);
+    let f = (h - POE_ALT_FT[k]) / (POE_ALT_FT[k + 1] - POE_ALT_FT[k]);
+    FT_M * (row[k] + f * (row[k + 1] - row[k]))
+}
+
+/// Scale lengths and intensities of the three turbulence components at one altitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurbulenceScales {
+    /// L_u, L_v, L_w (m), MIL-F-8785C (1×L) convention.
+    pub length_m: [f64; 3],
+    /// σ_u, σ_v, σ_w (m/s).
+    pub sigma_mps: [f64; 3],
+}
+
+fn low_altitude(h_ft: f64, sev: Severity) -> TurbulenceScales {
+    let k = 0.177 + 0.000823 * h_ft;
+    let lu = h_ft / k.powf(1.2) * FT_M;
+    let sw = match sev {
+        Severity::Named(i) => 0.1 * w20_mps(i),
+        Severity::SigmaW(s) => s,
+    };
+    let su = sw / k.powf(0.4);
+    TurbulenceScales {
+        length_m: [lu, lu, h_ft * FT_M],
+        sigma_mps: [su, su, sw],
+    }
+}
+
+fn high_altitude(h_ft: f64, sev: Severity) -> TurbulenceScales {
+    let s = match sev {
+        Severity::Named(i) => poe_sigma_mps(i, h_ft),
+        Severity::SigmaW(s) => s,
+    };
+    let l = 1750.0 * FT_M;
+    TurbulenceScales {
+        length_m: [l; 3],
+        sigma_mps: [s; 3],
+    }
+}
+
+/// MIL-F-8785C scales at height `h_m` above the surface (the caller floors `h_m`).
+pub fn scales(h_m: f64, sev: Severity) -> TurbulenceScales {
+    let h_ft = h_m / FT_M;
+    if h_ft <= 1000.0 {
+        low_altitude(h_ft, sev)
+    } else if h_ft >= 2000.0 {
+        high_altitude(h_ft, sev)
+    } else {
+        let (a, b) = (low_altitude(1000.0, sev), high_altitude(2000.0, sev));
+        let f = (h_ft - 1000.0) / 1000.0;
+        let mut out = a;
+        for i in 0..3 {
+            out.length_m[i] = a.length_m[i] + f * (b.length_m[i] - a.length_m[i]);
+            out.sigma_mps[i] = a.sigma_mps[i] + f * (b.sigma_mps[i] - a.sigma_mps[i]);
+        }
+        out
+    }
+}
+
+/// Dryden one-sided PSD of the longitudinal component, (m/s)² per rad/s.
+pub fn psd_u(omega_radps: f64, sigma_mps: f64, length_m: f64, airspeed_mps: f64) -> f64 {
+    let x = length_m * omega_radps / airspeed_mps;
+    sigma_mps * sigma_mps * 2.0 * length_m / (PI * airspeed_mps) / (1.0 + x * x)
+}
+
+/// Dryden one-sided PSD of a lateral or vertical component, (m/s)² per rad/s.
+pub fn psd_vw(omega_radps: f64, sigma_mps: f64, length_m: f64, airspeed_mps: f64) -> f64 {
+    let x2 = (length_m * omega_radps / airspeed_mps).powi(2);
+    sigma_mps * sigma_mps * length_m / (PI * airspeed_mps) * (1.0 + 3.0 * x2)
+        / ((1.0 + x2) * (1.0 + x2))
+}
+
+/// `1 − e^{−y} Σ_{j ≤ n} y^j / j!` without cancellation (n = 0, 1, 2).
+fn tail_exp(y: f64, n: usize) -> f64 {
+    if y > 1.0 {
+        let mut s = 0.0;
+        let mut term = 1.0;
+        for j in 0..=n {
+            if j > 0 {
+                term *= y / j as f64;
+            }
+            s += term;
+        }
+        1.0 - (-y).exp() * s
+    } else {
+        // e^{−y} Σ_{k > n} y^k / k!
+        let mut term = 1.0;
+        for j in 1..=n {
+            term *= y / j as f64;
+        }
+        let mut s = 0.0;
+        for k in (n + 1)..(n + 30) {
+            term *= y / k as f64;
+            s += term;
+            if term < 1e-18 * s {
+                break;
+            }
+        }
+        (-y).exp() * s
+    }
+}
+
+/// One exact step of the unit-variance first-order process with `x = dt / T`.
+pub(crate) fn step_first_order(state: &mut f64, x: f64, n: f64) {
+    let a = (-x).exp();
+    *state = a * *state + (-(-2.0 * x).exp_m1()).sqrt() * n;
+}
+
+/// The unit-variance Dryden `v`/`w` process: two cascaded lags `x₁' = λ(−x₁ + η)`, `x₂' = λ(−x₂ + x₁)` of white noise
+/// of intensity 1/λ, output `√3 x₁ + (1 − √3) x₂` (the filter `(1 + √3 T s)/(1 + T s)²`), stationary covariance
+/// `[[1/2, 1/4], [1/4, 1/4]]` for every λ.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SecondOrderDryden {
+    /// x₁, x₂.
+    pub x: [f64; 2],
+}
+
+impl SecondOrderDryden {
+    /// A state drawn from the stationary distribution.
+    pub fn stationary(rng: &mut Rng) -> SecondOrderDryden {
+        let (n1, n2) = (rng.normal(), rng.normal());
+        let l11 = 0.5f64.sqrt();
+        let l21 = 0.25 / l11;
+        let l22 = (0.25 - l21 * l21).sqrt();
+        SecondOrderDryden {
+            x: [l11 * n1, l21 * n1 + l22 * n2],
+        }
+    }
+    /// The unit-variance output.
+    pub fn output(&self) -> f64 {
+        let r3 = 3.0f64.sqrt();
+        r3 * self.x[0] + (1.0 - r3) * self.x[1]
+    }
+    /// One exact step with `x = dt / T` and two standard normal draws.
+    pub fn step(&mut self, x: f64, n1: f64, n2: f64) {
+        let e = (-x).exp();
+        let y = 2.0 * x;
+        let q11 = 0.5 * tail_exp(y, 0);
+        let q12 = 0.25 * tail_exp(y, 1);
+        let q22 = 0.25 * tail_exp(y, 2);
+        let l11 = q11.sqrt();
+        let l21 = if l11 > 0.0 { q12 / l11 } else { 0.0 };
+        let l22 = (q22 - l21 * l21).max(0.0).sqrt();
+        let [x1, x2] = self.x;
+        self.x = [e * x1 + l11 * n1, e * (x * x1 + x2) + l21 * n1 + l22 * n2];
+    }
+}
+
+/// Where and how fast the vehicle flies through the air mass, as the turbulence filters need it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct PathFrame {
+    /// Horizontal unit vector of the turbulence `u` axis.
+    pub along: DVec3,
+}
+
+impl PathFrame {
+    pub(crate) fn new() -> PathFrame {
+        PathFrame { along: DVec3::X }
+    }
+    /// Turns the axes to the horizontal air-relative velocity when it is above `min_mps`.
+    pub(crate) fn update(&mut self, air_velocity_mps: DVec3, min_mps: f64) {
+        let h = DVec3::new(air_velocity_mps.x, air_velocity_mps.y, 0.0);
+        let n = h.length();
+        if n >= min_mps && n > 0.0 {
+            self.along = h / n;
+        }
+    }
+    /// A gust given in turbulence axes (u, v, w) in the world frame.
+    pub(crate) fn to_world(&self, uvw: [f64; 3]) -> DVec3 {
+        let left = DVec3::Z.cross(self.along);
+        self.along * uvw[0] + left * uvw[1] + DVec3::Z * uvw[2]
+    }
+}
+
+/// Dryden turbulence along the vehicle's path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrydenTurbulence {
+    severity: Severity,
+    min_airspeed_mps: f64,
+    min_altitude_m: f64,
+    sea_level_m: f64,
+    rng: Rng,
+    u: f64,
+    v: SecondOrderDryden,
+    w: SecondOrderDryden,
+    frame: PathFrame,
+    scales: TurbulenceScales,
+    gust_mps: DVec3,
+    uvw_mps: [f64; 3],
+}
+
+impl DrydenTurbulence {
+    /// Turbulence of `severity` over a sea surface at world height `sea_level_m`, seeded by `seed` (its own stream),
+    /// started in its stationary distribution.
+    pub fn new(
+        severity: Severity,
+        min_airspeed_mps: f64,
+        min_altitude_m: f64,
+        sea_level_m: f64,
+        seed: u64,
+    ) -> DrydenTurbulence {
+        let mut rng = Rng::derive(seed, STREAM_TURBULENCE);
+        let u = rng.normal();
+        let v = SecondOrderDryden::stationary(&mut rng);
+        let w = SecondOrderDryden::stationary(&mut rng);
+        DrydenTurbulence {
+            severity,
+            min_airspeed_mps,
+            min_altitude_m,
+            sea_level_m,
+            rng,
+            u,
+            v,
+            w,
+            frame: PathFrame::new(),
+            scales: scales(min_altitude_m, severity),
+            gust_mps: DVec3::ZERO,
+            uvw_mps: [0.0; 3],
+        }
+    }
+
+    /// From a scenario's `[wind.turbulence]` section.
+    pub fn from_config(c: &TurbulenceConfig, sea_level_m: f64, seed: u64) -> DrydenTurbulence {
+        DrydenTurbulence::new(
+            Severity::from_config(c),
+            c.min_airspeed_mps,
+            c.min_altitude_m,
+            sea_level_m,
+            seed,
+        )
+    }
+
+    /// The last gust in turbulence axes (u, v, w).
+    pub fn uvw_mps(&self) -> [f64; 3] {
+        self.uvw_mps
+    }
+
+    /// The scales used at the last step.
+    pub fn scales(&self) -> TurbulenceScales {
+        self.scales
+    }
+
+    /// Advances the filters one step of `dt_s` for a vehicle at `position_m` moving through the air at
+    /// `air_velocity_mps`.
+    pub fn step(&mut self, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
+        let v = air_velocity_mps.length().max(self.min_airspeed_mps);
+        let h = (position_m.z - self.sea_level_m).max(self.min_altitude_m);
+        self.scales = scales(h, self.severity);
+        self.frame.update(air_velocity_mps, self.min_airspeed_mps);
+        let l = self.scales.length_m;
+        step_first_order(&mut self.u, v * dt_s / l[0], self.rng.normal());
+        let (a, b) = (self.rng.normal(), self.rng.normal());
+        self.v.step(v * dt_s / l[1], a, b);
+        let (a, b) = (self.rng.normal(), self.rng.normal());
+        self.w.step(v * dt_s / l[2], a, b);
+        let s = self.scales.sigma_mps;
+        self.uvw_mps = [
+            s[0] * self.u,
+            s[1] * self.v.output(),
+            s[2] * self.w.output(),
+        ];
+        self.gust_mps = self.frame.to_world(self.uvw_mps);
+    }
+}
+
+impl Wind for DrydenTurbulence {
+    fn velocity_mps(&self, _t_s: f64, _position_m: DVec3) -> DVec3 {
+        self.gust_mps
+    }
+    fn advance(&mut self, _t_s: f64, dt_s: f64, position_m: DVec3, airspeed_mps: f64) {
+        self.step(dt_s, position_m, self.frame.along * airspeed_mps);
+    }
+    fn advance_air(&mut self, _t_s: f64, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
+        self.step(dt_s, position_m, air_velocity_mps);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn low_altitude_formulas() {
+        let h_ft = 300.0;
+        let s = scales(h_ft * FT_M, Severity::Named(TurbulenceIntensity::Moderate));
+        let k: f64 = 0.177 + 0.000823 * 300.0;
+        assert!((s.length_m[2] - 300.0 * FT_M).abs() < 1e-12);
+        assert!((s.length_m[0] - 300.0 / k.powf(1.2) * FT_M).abs() < 1e-9);
+        let sw = 0.1 * 30.0 * KT_MPS;
+        assert!((s.sigma_mps[2] - sw).abs() < 1e-12);
+        assert!((s.sigma_mps[0] - sw / k.powf(0.4)).abs() < 1e-12);
+        assert_eq!(s.sigma_mps[0], s.sigma_mps[1]);
+    }
+
+    #[test]
+    fn high_altitude_table_and_continuity() {
+        let s = scales(
+            7500.0 * FT_M,
+            Severity::Named(TurbulenceIntensity::Moderate),
+        );
+        assert!((s.sigma_mps[0] - 10.1 * FT_M).abs() < 1e-12);
+        assert!((s.length_m[1] - 1750.0 * FT_M).abs() < 1e-9);
+        for h in [1000.0, 2000.0] {
+            let a = scales(
+                (h - 1e-6) * FT_M,
+                Severity::Named(TurbulenceIntensity::Severe),
+            );
+            let b = scales(
+                (h + 1e-6) * FT_M,
+                Severity::Named(TurbulenceIntensity::Severe),
+            );
+            for i in 0..3 {
+                assert!((a.sigma_mps[i] - b.sigma_mps[i]).abs() < 1e-6);
+                assert!((a.length_m[i] - b.length_m[i]).abs() < 1e-5);
+            }
+        }
+    }
+
+    #[test]
+    fn step_covariance_is_stationary_for_any_step() {
+        // Exact discretisation: starting from the stationary covariance, one step keeps it.
+        for x in [1e-7f64, 1e-4, 0.01, 0.5, 3.0] {
+            let e = (-x).exp();
+            let phi = [[e, 0.0], [e * x, e]];
+            let p = [[0.5, 0.25], [0.25, 0.25]];
+            let mut d = SecondOrderDryden::default();
+            // Q via the step with unit noises on each channel: Q = L Lᵀ
+            d.x = [0.0, 0.0];
+            d.step(x, 1.0, 0.0);
+            let c1 = d.x;
+            d.x = [0.0, 0.0];
+            d.step(x, 0.0, 1.0);
+            let c2 = d.x;
+            for i in 0..2 {
+                for j in 0..2 {
+                    let mut fpf = 0.0;
+                    for a in 0..2 {
+                        for b in 0..2 {
+                            fpf += phi[i][a] * p[a][b] * phi[j][b];
+                        }
+                    }
+                    let q = c1[i] * c1[j] + c2[i] * c2[j];
+                    let err = (fpf + q - p[i][j]).abs();
+                    assert!(err < 1e-12, "x = {x}, ({i},{j}): {err}");
+                }
+            }
+        }
+    }
+}
