@@ -18,6 +18,7 @@
 #![warn(missing_docs)]
 
 pub mod control;
+pub mod envplot;
 pub mod jet;
 pub mod metrics;
 pub mod output;

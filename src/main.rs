@@ -1,4 +1,4 @@
-//! The `shipland` command line: `run`, `compare`, `bench`, `preset`.
+//! The `shipland` command line: `run`, `compare`, `bench`, `preset`, `env-plots`.
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
@@ -90,6 +90,12 @@ enum Command {
         /// Write the figures as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+    },
+    /// Write the environment models' figures (turbulence PSDs, sea-state deck motion, airwake) as PNGs.
+    EnvPlots {
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
@@ -229,7 +235,16 @@ fn real_main(cli: Cli) -> Result<()> {
                     PRESET_NAMES.join(", ")
                 );
             }
-            print!("{}", shipland::scenario::PAPER_TOML);
+            print!(
+                "{}",
+                shipland::scenario::preset_toml(&name).unwrap_or(shipland::scenario::PAPER_TOML)
+            );
+        }
+        Command::EnvPlots { out } => {
+            for line in shipland::envplot::write_all(&out)? {
+                println!("{line}");
+            }
+            println!("wrote the environment figures to {}", out.display());
         }
     }
     Ok(())

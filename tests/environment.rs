@@ -426,10 +426,17 @@ fn airwake_deficit_at_the_deck_matches_the_formula() {
         "{v}"
     );
     assert!(v.y.abs() < 1e-12);
-    // one hangar height up the deficit has fallen by e; forward of the hangar there is none
+    // one hangar height up the deficit has fallen by e
     let up = wake.velocity_mps(t, target + DVec3::Z * hangar_h);
     assert!((up.x - expect_u / std::f64::consts::E).abs() < 1e-9);
-    assert_eq!(wake.velocity_mps(t, target + DVec3::X * 13.0), DVec3::ZERO);
+    // over the hangar roof it fades with the e-folding distance H/4 (1.5 m)
+    let over = wake.velocity_mps(t, target + DVec3::X * 13.5 + DVec3::Z * 6.0);
+    let expect_over = 0.3 * 13.0 * (-1.5f64 / 1.5).exp() * (-1.0f64).exp();
+    assert!(
+        (over.x - expect_over).abs() < 1e-9,
+        "{over} vs {expect_over}"
+    );
+    assert_eq!(wake.velocity_mps(t, target + DVec3::X * 40.0), DVec3::ZERO);
     // far aft of the ship (the glide slope) the wake is zero
     assert_eq!(wake.velocity_mps(t, target - DVec3::X * 500.0), DVec3::ZERO);
     // a wind from astern faster than the ship leaves no burble behind the hangar
@@ -524,4 +531,59 @@ fn bad_environment_sections_name_the_key() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("medium") && err.contains("moderate"), "{err}");
+}
+
+/// Width and height from a PNG's IHDR chunk.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    assert_eq!(&bytes[12..16], b"IHDR");
+    let w = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    (w, h)
+}
+
+#[test]
+fn env_plots_writes_every_figure_and_preset_prints_sea_state_5() {
+    let dir = std::env::temp_dir().join(format!("shipland-env-plots-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args(["env-plots", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for (file, size) in [
+        ("turbulence-dryden.png", (1400, 1000)),
+        ("turbulence-von-karman.png", (1400, 1000)),
+        ("sea-state-5-deck.png", (1400, 1100)),
+        ("airwake.png", (1400, 600)),
+    ] {
+        let bytes = std::fs::read(dir.join(file)).unwrap();
+        assert_eq!(png_size(&bytes), size, "{file}");
+        // a real plot, not a blank page: compressed size well above that of a white image
+        assert!(bytes.len() > 50_000, "{file}: {} bytes", bytes.len());
+        assert!(text.contains(file), "{text}");
+    }
+    // no temporary files left behind
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 4, "{names:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args(["preset", "sea-state-5"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        shipland::scenario::SEA_STATE_5_TOML
+    );
 }

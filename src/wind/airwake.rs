@@ -7,7 +7,9 @@
 //! and `W` the hangar's height and width, and `V_wod` the speed of the mean relative wind along the ship's axis
 //! (positive when it blows from ahead, over the hangar and onto the deck):
 //!
-//! `s(ξ, ζ, y) = exp(−ξ / (k_x H)) · exp(−ζ / (k_z H)) · exp(−(2y / W)²)` for `ξ ≥ 0` (zero forward of the hangar),
+//! `s(ξ, ζ, y) = exp(−ξ / (k_x H)) · exp(−ζ / (k_z H)) · exp(−(2y / W)²)` for `ξ ≥ 0`; over the hangar's roof
+//! (`ξ < 0`) the first factor becomes `exp(ξ / (H/4))`, so the wake fades within a few metres forward of the face
+//! instead of jumping to zero,
 //! `Δu = deficit_fraction · V_wod · s` (along +x: it slows the relative wind, which blows aft),
 //! `Δw = −downwash_fraction · V_wod · s` (down).
 //!
@@ -20,6 +22,9 @@ use super::Wind;
 use crate::scenario::AirwakeConfig;
 use crate::ship::{ShipMotion, ShipPartKind};
 use glam::{DQuat, DVec3};
+
+/// e-folding distance of the wake forward of the hangar's aft face (over its roof), in hangar heights.
+pub const FORWARD_FADE_HANGAR_HEIGHTS: f64 = 0.25;
 
 /// The steady hangar wake of one ship.
 #[derive(Debug, Clone, PartialEq)]
@@ -67,16 +72,16 @@ impl ShipAirwake {
             return DVec3::ZERO;
         }
         let xi = self.hangar_face_x_m - p_ship_m.x;
-        if xi < 0.0 {
-            return DVec3::ZERO;
-        }
         let zeta = (p_ship_m.z - self.deck_z_m).max(0.0);
         let h = self.hangar_height_m;
         let c = &self.config;
         let lat = 2.0 * p_ship_m.y / self.hangar_width_m;
-        let s = (-xi / (c.decay_length_hangar_heights * h)).exp()
-            * (-zeta / (c.height_scale_hangar_heights * h)).exp()
-            * (-lat * lat).exp();
+        let along = if xi >= 0.0 {
+            (-xi / (c.decay_length_hangar_heights * h)).exp()
+        } else {
+            (xi / (FORWARD_FADE_HANGAR_HEIGHTS * h)).exp()
+        };
+        let s = along * (-zeta / (c.height_scale_hangar_heights * h)).exp() * (-lat * lat).exp();
         let v = self.wind_over_deck_mps * s;
         DVec3::new(c.deficit_fraction * v, 0.0, -c.downwash_fraction * v)
     }
@@ -89,7 +94,7 @@ impl ShipAirwake {
         let xi = self.hangar_face_x_m - p_ship_m.x;
         let zeta = p_ship_m.z - self.deck_z_m;
         let lat = 2.0 * p_ship_m.y.abs() / self.hangar_width_m;
-        xi < -margin
+        xi < -9.2 * FORWARD_FADE_HANGAR_HEIGHTS * h - margin
             || xi > 9.2 * c.decay_length_hangar_heights * h + margin
             || zeta > 9.2 * c.height_scale_hangar_heights * h + margin
             || lat > 3.1 + margin
