@@ -505,8 +505,7 @@ pub fn airwake_figure(scenario: &Scenario, path: &Path) -> Result<f64, PlotError
             .map_err(&e)?;
         let mut c = ChartBuilder::on(&right)
             .caption(
-                "Along the centreline: blue Δu, red Δw; dark 0.5 m, pale 4.5 m above the deck"
-                    .to_string(),
+                "Along the centreline: blue Δu, red Δw; dark 0.5 m, pale 4.5 m above the deck",
                 ("sans-serif", 18),
             )
             .margin(12)

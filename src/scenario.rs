@@ -756,10 +756,10 @@ impl Scenario {
             );
         }
         if let Some(sea) = &self.ship.sea {
-            if let Some(n) = sea.sea_state {
-                if crate::sea::sea_state(n).is_none() {
-                    c.push("ship.sea.sea_state", n as f64, "a whole number in [2, 9]");
-                }
+            if let Some(n) = sea.sea_state
+                && crate::sea::sea_state(n).is_none()
+            {
+                c.push("ship.sea.sea_state", n as f64, "a whole number in [2, 9]");
             }
             if let Some(h) = sea.significant_height_m {
                 c.range("ship.sea.significant_height_m", h, 0.01, 20.0);

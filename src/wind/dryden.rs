@@ -255,7 +255,7 @@ impl PathFrame {
         }
     }
     /// A gust given in turbulence axes (u, v, w) in the world frame.
-    pub(crate) fn to_world(&self, uvw: [f64; 3]) -> DVec3 {
+    pub(crate) fn to_world(self, uvw: [f64; 3]) -> DVec3 {
         let left = DVec3::Z.cross(self.along);
         self.along * uvw[0] + left * uvw[1] + DVec3::Z * uvw[2]
     }
@@ -412,9 +412,8 @@ mod tests {
             let e = (-x).exp();
             let phi = [[e, 0.0], [e * x, e]];
             let p = [[0.5, 0.25], [0.25, 0.25]];
-            let mut d = SecondOrderDryden::default();
             // Q via the step with unit noises on each channel: Q = L Lᵀ
-            d.x = [0.0, 0.0];
+            let mut d = SecondOrderDryden::default();
             d.step(x, 1.0, 0.0);
             let c1 = d.x;
             d.x = [0.0, 0.0];

@@ -159,6 +159,7 @@ impl RationalFilter {
     }
 
     /// Transition matrix Φ and input vector Γ over a step of `x = V dt / L` normalised time.
+    #[allow(clippy::needless_range_loop)] // small fixed-size matrices, indexed as in the formulas
     pub fn discretise(&self, x: f64) -> ([[f64; 3]; 3], [f64; 3]) {
         let n = self.order;
         let mut m = [[0.0; 4]; 4];
@@ -212,6 +213,7 @@ impl RationalFilter {
 
     /// Stationary variance of the unit-σ output of the continuous filter (the integral of its PSD), computed by the
     /// doubling sum of the discrete covariance recursion at a small step.
+    #[allow(clippy::needless_range_loop)]
     pub fn stationary_output_variance(&self) -> f64 {
         let x = 1e-4;
         let (phi, gamma) = self.discretise(x);
