@@ -587,3 +587,27 @@ fn env_plots_writes_every_figure_and_preset_prints_sea_state_5() {
         shipland::scenario::SEA_STATE_5_TOML
     );
 }
+
+#[test]
+fn von_karman_and_jonswap_are_selectable_in_a_scenario() {
+    let text = shipland::scenario::SEA_STATE_5_TOML
+        .replace("model = \"dryden\"", "model = \"von-karman\"")
+        .replace("spectrum = \"pierson-moskowitz\"", "spectrum = \"jonswap\"")
+        .replace("intensity = \"moderate\"", "sigma_mps = 1.0");
+    let s = Scenario::from_toml_str(&text, "vk.toml").unwrap();
+    assert_eq!(
+        s.wind.turbulence.as_ref().unwrap().model,
+        shipland::scenario::TurbulenceModel::VonKarman
+    );
+    let run = sim::run(&s, ControllerKind::SmcDob).unwrap();
+    assert_eq!(run.outcome, Outcome::Landed, "{:?}", run.reason);
+    let glide: Vec<f64> = run
+        .samples
+        .iter()
+        .filter(|x| x.t_s < 14.0)
+        .map(|x| x.wind_mps.z)
+        .collect();
+    let (_, var) = mean_variance(&glide);
+    // σ_w = 1 m/s given; 14 s of record, so only a loose check that it is there and of that size
+    assert!(var.sqrt() > 0.3 && var.sqrt() < 2.0, "{}", var.sqrt());
+}
