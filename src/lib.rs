@@ -19,13 +19,16 @@
 
 pub mod batch;
 pub mod control;
+pub mod envplot;
 pub mod jet;
 pub mod metrics;
 pub mod output;
+pub mod psd;
 pub mod reference;
 pub mod rng;
 pub mod report;
 pub mod scenario;
+pub mod sea;
 pub mod ship;
 pub mod sim;
 pub mod vehicle;

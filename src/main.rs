@@ -1,4 +1,4 @@
-//! The `shipland` command line: `run`, `compare`, `bench`, `preset`.
+//! The `shipland` command line: `run`, `compare`, `bench`, `preset`, `env-plots`.
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
@@ -141,6 +141,12 @@ enum Command {
         /// Controllers to fly, comma-separated (default: smc-dob,smc,pid).
         #[arg(long, value_delimiter = ',', value_parser = parse_controller)]
         controllers: Option<Vec<ControllerKind>>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Write the environment models' figures (turbulence PSDs, sea-state deck motion, airwake) as PNGs.
+    EnvPlots {
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
@@ -433,7 +439,16 @@ fn real_main(cli: Cli) -> Result<()> {
                     PRESET_NAMES.join(", ")
                 );
             }
-            print!("{}", shipland::scenario::PAPER_TOML);
+            print!(
+                "{}",
+                shipland::scenario::preset_toml(&name).unwrap_or(shipland::scenario::PAPER_TOML)
+            );
+        }
+        Command::EnvPlots { out } => {
+            for line in shipland::envplot::write_all(&out)? {
+                println!("{line}");
+            }
+            println!("wrote the environment figures to {}", out.display());
         }
     }
     Ok(())
