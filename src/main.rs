@@ -90,6 +90,9 @@ enum Command {
         /// Write the figures as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Also time a campaign of this many randomised landings at 1 and 2 threads (no files written).
+        #[arg(long, default_value_t = 0)]
+        campaign_runs: usize,
     },
     /// Fly a Monte-Carlo campaign of randomised landings (the scenario's [dispersion]) in parallel.
     Batch {
@@ -252,6 +255,7 @@ fn real_main(cli: Cli) -> Result<()> {
             controller,
             repeat,
             json,
+            campaign_runs,
         } => {
             let s = scenario.load()?;
             let kind = controller.unwrap_or(s.controller.kind);
@@ -278,7 +282,36 @@ fn real_main(cli: Cli) -> Result<()> {
                 }
                 best_steps = best_steps.min(t1.elapsed().as_secs_f64());
             }
-            let report = serde_json::json!({
+            let mut campaign = serde_json::Map::new();
+            if campaign_runs > 0 {
+                let mut wall = [0.0f64; 2];
+                for (i, threads) in [1usize, 2].into_iter().enumerate() {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .build()?;
+                    let t0 = Instant::now();
+                    let rows: Vec<_> = pool.install(|| {
+                        use rayon::prelude::*;
+                        (0..campaign_runs)
+                            .into_par_iter()
+                            .map(|id| shipland::batch::fly_run(&s, kind, s.simulation.seed, id))
+                            .collect()
+                    });
+                    std::hint::black_box(&rows);
+                    wall[i] = t0.elapsed().as_secs_f64();
+                    campaign.insert(format!("campaign_{threads}_thread_wall_s"), wall[i].into());
+                    campaign.insert(
+                        format!("campaign_{threads}_thread_landings_per_s"),
+                        (campaign_runs as f64 / wall[i]).into(),
+                    );
+                }
+                campaign.insert("campaign_runs".into(), campaign_runs.into());
+                campaign.insert(
+                    "campaign_speedup_2_threads".into(),
+                    (wall[0] / wall[1]).into(),
+                );
+            }
+            let mut report = serde_json::json!({
                 "scenario": s.name,
                 "controller": kind.name(),
                 "sim_time_s": sim_time,
@@ -288,7 +321,11 @@ fn real_main(cli: Cli) -> Result<()> {
                 "step_rate_hz": steps as f64 / best_steps,
                 "step_time_us": best_steps * 1e6 / steps as f64,
                 "repeat": repeat,
+                "cores": std::thread::available_parallelism().map_or(1, |n| n.get()),
             });
+            if let Some(obj) = report.as_object_mut() {
+                obj.extend(campaign);
+            }
             println!("{}", serde_json::to_string_pretty(&report)?);
             if let Some(path) = json {
                 output::write_atomic(&path, format!("{report:#}\n").as_bytes())

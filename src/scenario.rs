@@ -839,11 +839,26 @@ impl Scenario {
                 0.1,
                 50.0,
             );
-            c.range("wind.turbulence.min_altitude_m", t.min_altitude_m, 0.5, 100.0);
+            c.range(
+                "wind.turbulence.min_altitude_m",
+                t.min_altitude_m,
+                0.5,
+                100.0,
+            );
         }
         if let Some(a) = &self.wind.airwake {
-            c.range("wind.airwake.deficit_fraction", a.deficit_fraction, 0.0, 1.0);
-            c.range("wind.airwake.downwash_fraction", a.downwash_fraction, 0.0, 1.0);
+            c.range(
+                "wind.airwake.deficit_fraction",
+                a.deficit_fraction,
+                0.0,
+                1.0,
+            );
+            c.range(
+                "wind.airwake.downwash_fraction",
+                a.downwash_fraction,
+                0.0,
+                1.0,
+            );
             c.range(
                 "wind.airwake.decay_length_hangar_heights",
                 a.decay_length_hangar_heights,

@@ -165,6 +165,9 @@ pub struct AfterTouchdown {
 /// a few centimetres a step, so nothing can tunnel farther out).
 pub const NEAR_SHIP_LENGTHS: f64 = 0.5;
 
+/// CCD is on near the ship only above this speed relative to the deck: at 1 kHz, 5 mm a step.
+pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
+
 /// A loss of contact shorter than this is contact chatter, not a bounce.
 pub const BOUNCE_MIN_S: f64 = 0.02;
 
@@ -240,7 +243,6 @@ pub struct Sim {
     bounces: u32,
     finished: bool,
     desired_attitude: DQuat,
-    near_ship: bool,
 }
 
 impl Sim {
@@ -338,7 +340,6 @@ impl Sim {
             bounces: 0,
             finished: false,
             desired_attitude,
-            near_ship: false,
             scenario: s,
         };
         let uav = sim.world.uav();
@@ -477,12 +478,13 @@ impl Sim {
         let ship_next = self.ship.state(t + self.dt_s);
         self.world
             .set_ship_next_pose(ship_next.origin_m, ship_next.world_from_ship);
-        // Continuous collision detection only matters within reach of the ship: it is switched on once the UAV is
-        // within [`NEAR_SHIP_LENGTHS`] ship lengths of it, and stays on (rapier's sweeps cost a sixth of a step).
-        self.near_ship = self.near_ship
-            || (uav.position_m - ship_next.target.p).length()
-                < NEAR_SHIP_LENGTHS * self.ship.geometry.length_m;
-        let near = self.near_ship;
+        // Continuous collision detection only matters where something could tunnel into the ship: within
+        // [`NEAR_SHIP_LENGTHS`] ship lengths of the deck target and faster than [`CCD_MIN_RELATIVE_SPEED_MPS`]
+        // relative to the deck (rapier's sweeps cost a sixth of a step, and slower bodies move less than a tenth of
+        // a gear foot's radius per step, which the discrete contacts catch).
+        let rel = uav.position_m - ship_next.target.p;
+        let near = rel.length() < NEAR_SHIP_LENGTHS * self.ship.geometry.length_m
+            && (uav.velocity_mps - ship_next.target.v).length() > CCD_MIN_RELATIVE_SPEED_MPS;
         self.world.set_uav_ccd(near);
         self.world.step();
         self.step += 1;

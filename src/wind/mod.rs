@@ -69,7 +69,10 @@ impl WindField {
 
     /// The whole wind of a scenario: `[wind]`'s steady wind and gusts, then its turbulence (seeded by
     /// `simulation.seed`) and the ship's airwake (which moves with `ship`), where the scenario has them.
-    pub fn for_scenario(s: &crate::scenario::Scenario, ship: &crate::ship::ShipMotion) -> WindField {
+    pub fn for_scenario(
+        s: &crate::scenario::Scenario,
+        ship: &crate::ship::ShipMotion,
+    ) -> WindField {
         use crate::scenario::TurbulenceModel;
         let mut field = WindField::from_config(&s.wind);
         if let Some(t) = &s.wind.turbulence {
