@@ -165,6 +165,9 @@ pub struct AfterTouchdown {
 /// a few centimetres a step, so nothing can tunnel farther out).
 pub const NEAR_SHIP_LENGTHS: f64 = 0.5;
 
+/// Margin beyond the ship's length at which its body is parked (heave, pitch and roll move its ends a few metres).
+pub const PARK_MARGIN_M: f64 = 30.0;
+
 /// CCD is on near the ship only above this speed relative to the deck: at 1 kHz, 5 mm a step.
 pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
 
@@ -475,16 +478,27 @@ impl Sim {
             Mode::Touchdown => DVec3::ZERO,
         };
         self.world.set_uav_wrench(applied + drag, torque);
-        let ship_next = self.ship.state(t + self.dt_s);
-        self.world
-            .set_ship_next_pose(ship_next.origin_m, ship_next.world_from_ship);
-        // Continuous collision detection only matters where something could tunnel into the ship: within
-        // [`NEAR_SHIP_LENGTHS`] ship lengths of the deck target and faster than [`CCD_MIN_RELATIVE_SPEED_MPS`]
-        // relative to the deck (rapier's sweeps cost a sixth of a step, and slower bodies move less than a tenth of
-        // a gear foot's radius per step, which the discrete contacts catch).
-        let rel = uav.position_m - ship_next.target.p;
-        let near = rel.length() < NEAR_SHIP_LENGTHS * self.ship.geometry.length_m
-            && (uav.velocity_mps - ship_next.target.v).length() > CCD_MIN_RELATIVE_SPEED_MPS;
+        // Farther from the deck target than the ship is long (plus [`PARK_MARGIN_M`]), nothing of the UAV can touch
+        // any part of the ship: the ship body is parked (not moved, so rapier skips its updates) and its pose is not
+        // even computed. Nearer, it moves every step with the analytic motion, and the UAV has continuous collision
+        // detection where something could tunnel: within [`NEAR_SHIP_LENGTHS`] ship lengths and faster than
+        // [`CCD_MIN_RELATIVE_SPEED_MPS`] relative to the deck (rapier's sweeps cost a sixth of a step; slower
+        // bodies move less than a tenth of a gear foot's radius per step, which the discrete contacts catch).
+        let mean = self.ship.target_mean(t);
+        let far = (uav.position_m - mean.p).length() > self.ship.geometry.length_m + PARK_MARGIN_M;
+        let near = if far {
+            self.world.park_ship();
+            false
+        } else {
+            let (now, next) = (self.ship.state(t), self.ship.state(t + self.dt_s));
+            self.world.move_ship(
+                (now.origin_m, now.world_from_ship),
+                (next.origin_m, next.world_from_ship),
+            );
+            (uav.position_m - next.target.p).length()
+                < NEAR_SHIP_LENGTHS * self.ship.geometry.length_m
+                && (uav.velocity_mps - next.target.v).length() > CCD_MIN_RELATIVE_SPEED_MPS
+        };
         self.world.set_uav_ccd(near);
         self.world.step();
         self.step += 1;

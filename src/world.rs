@@ -110,6 +110,7 @@ pub struct World {
     ship_kinds: Vec<ShipPartKind>,
     events: ContactEvents,
     contact_seen: bool,
+    ship_parked: bool,
 }
 
 impl World {
@@ -197,13 +198,34 @@ impl World {
             ship_kinds: ship_geometry.parts.iter().map(|p| p.kind).collect(),
             events: ContactEvents::default(),
             contact_seen: false,
+            ship_parked: false,
         }
     }
 
-    /// Moves the kinematic ship to this pose at the end of the next step.
-    pub fn set_ship_next_pose(&mut self, translation_m: DVec3, world_from_ship: DQuat) {
-        let pose = Pose::from_parts(translation_m, world_from_ship);
-        self.physics.bodies[self.ship].set_next_kinematic_position(pose);
+    /// Moves the kinematic ship from its pose `now` to `next` over the next step (if it was parked, it is first
+    /// placed at `now`).
+    pub fn move_ship(&mut self, now: (DVec3, DQuat), next: (DVec3, DQuat)) {
+        let body = &mut self.physics.bodies[self.ship];
+        if self.ship_parked {
+            body.set_position(Pose::from_parts(now.0, now.1), true);
+            self.ship_parked = false;
+        }
+        body.set_next_kinematic_position(Pose::from_parts(next.0, next.1));
+    }
+
+    /// Stops the ship where it is until the next [`World::move_ship`]: for while the UAV is out of its reach.
+    pub fn park_ship(&mut self) {
+        if !self.ship_parked {
+            let body = &mut self.physics.bodies[self.ship];
+            let here = *body.position();
+            body.set_next_kinematic_position(here);
+            self.ship_parked = true;
+        }
+    }
+
+    /// Whether the ship is parked.
+    pub fn ship_parked(&self) -> bool {
+        self.ship_parked
     }
     /// Sets the external force (at the centre of mass) and torque on the UAV for the next step.
     pub fn set_uav_wrench(&mut self, force_n: DVec3, torque_nm: DVec3) {
@@ -222,6 +244,12 @@ impl World {
             b.enable_ccd(enabled);
             self.physics.integration_parameters.max_ccd_substeps = usize::from(enabled);
         }
+    }
+
+    /// Lets rapier reuse last step's contact manifolds while the contacts barely move (after first contact: the
+    /// touchdown figures are taken, and bounces are told from the solver's impulses, which stay exact).
+    pub fn set_contact_recycling(&mut self, enabled: bool) {
+        self.physics.integration_parameters.contact_recycling = enabled;
     }
 
     /// Whether the UAV's continuous collision detection is on.
