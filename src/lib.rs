@@ -22,6 +22,8 @@ pub mod jet;
 pub mod metrics;
 pub mod output;
 pub mod reference;
+#[cfg(feature = "render")]
+pub mod render;
 pub mod scenario;
 pub mod ship;
 pub mod sim;

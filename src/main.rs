@@ -91,6 +91,42 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Draw the landing in 3D (headless): DIR/scene.png, and with --video DIR/landing.mp4.
+    #[cfg(feature = "render")]
+    Render {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Controller (default: the scenario's).
+        #[arg(long, value_parser = parse_controller)]
+        controller: Option<ControllerKind>,
+        /// Camera: overview (the whole approach, with a deck inset), chase (behind the UAV), deck.
+        #[arg(long, default_value = "overview")]
+        camera: String,
+        /// Image width in pixels.
+        #[arg(long, default_value_t = 1920)]
+        width: u32,
+        /// Image height in pixels.
+        #[arg(long, default_value_t = 1080)]
+        height: u32,
+        /// Instant of the still, in seconds (default: the end of the run).
+        #[arg(long)]
+        time: Option<f64>,
+        /// Also write the landing as a video (DIR/landing.mp4 through ffmpeg).
+        #[arg(long)]
+        video: bool,
+        /// Video format: mp4 (ffmpeg) or png (a frame sequence in DIR/frames/, no ffmpeg needed).
+        #[arg(long)]
+        video_format: Option<String>,
+        /// Video frame rate.
+        #[arg(long, default_value_t = 30)]
+        fps: u32,
+        /// Also draw the still N more times and print the frame rate (render + readback).
+        #[arg(long)]
+        bench_frames: Option<u32>,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
         /// The preset's name.
@@ -221,6 +257,55 @@ fn real_main(cli: Cli) -> Result<()> {
                 output::write_atomic(&path, format!("{report:#}\n").as_bytes())
                     .with_context(|| format!("writing {}", path.display()))?;
             }
+        }
+        #[cfg(feature = "render")]
+        Command::Render {
+            scenario,
+            controller,
+            camera,
+            width,
+            height,
+            time,
+            video,
+            video_format,
+            fps,
+            bench_frames,
+            out,
+        } => {
+            let req = shipland::render::RenderRequest {
+                camera,
+                width,
+                height,
+                time_s: time,
+                video,
+                video_format,
+                fps,
+                bench_frames,
+            };
+            req.check()?;
+            let s = scenario.load()?;
+            let kind = controller.unwrap_or(s.controller.kind);
+            let t0 = Instant::now();
+            let run = sim::run(&s, kind)?;
+            let report = shipland::render::render_to_dir(&s, &run, &req, &out)?;
+            println!("adapter: {}", report.adapter);
+            if let Some((n, wall)) = report.bench {
+                println!(
+                    "{n} frames {width}x{height} in {wall:.3} s: {:.1} frames/s, {:.2} ms a frame (render + readback)",
+                    n as f64 / wall,
+                    wall * 1e3 / n as f64
+                );
+            }
+            if let (Some((n, wall)), Some(len)) = (report.video_frames, report.video_s) {
+                println!(
+                    "video: {n} frames ({len:.2} s at {fps} fps) drawn in {wall:.2} s, {:.2}x real time",
+                    len / wall
+                );
+            }
+            for f in &report.files {
+                println!("wrote {}", f.display());
+            }
+            println!("total {:.2} s", t0.elapsed().as_secs_f64());
         }
         Command::Preset { name } => {
             if !PRESET_NAMES.contains(&name.as_str()) {

@@ -1,0 +1,305 @@
+//! The 3D renderer (feature `render`): the paper's Fig. 1 ("3D UAV realistic trajectory with start point and ship
+//! model") and a video of the landing, drawn with wgpu, headless on any adapter (a GPU, or Mesa's lavapipe on the
+//! CPU).
+//!
+//! Data flows one way: a finished [`crate::sim::Run`] becomes a [`Scene`] (plain data: trajectory, markers, shapes),
+//! [`Scene::snapshot`] gives the poses at an instant, and [`Renderer::draw`] records the picture into any
+//! `wgpu::TextureView` — the offscreen texture of [`Capture`] here, a window's surface in the desktop app. The
+//! renderer never sees the rapier world.
+//!
+//! - [`gpu`]: adapter selection without a display;
+//! - [`scene`]: the snapshot the renderer reads;
+//! - [`camera`]: `overview`, `chase`, `deck`;
+//! - [`mesh`], [`text`]: geometry built on the CPU into reused buffers, text from an ab_glyph atlas;
+//! - [`renderer`]: pipelines (sea and sky, lit triangles, wide lines, overlay), shaders in `shaders/*.wgsl`;
+//! - [`capture`]: readback with aligned rows, PNG and video writers off the render thread.
+
+pub mod camera;
+pub mod capture;
+pub mod gpu;
+pub mod mesh;
+pub mod renderer;
+pub mod scene;
+pub mod text;
+
+pub use camera::{Camera, CameraKind};
+pub use capture::{Capture, VideoFormat, VideoWriter};
+pub use gpu::Gpu;
+pub use renderer::{DrawOptions, Renderer};
+pub use scene::{Scene, SceneSnapshot};
+
+use crate::output::{self, OutputError};
+use crate::scenario::Scenario;
+use crate::sim::Run;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Why a picture or video could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// No graphics adapter: names the package to install.
+    #[error(
+        "no graphics adapter found (backends {backends}: {detail}). On a machine without a GPU install Mesa's \
+         software Vulkan driver: `apt-get install mesa-vulkan-drivers libvulkan1` (Debian/Ubuntu packages \
+         `mesa-vulkan-drivers` and `libvulkan1`), or run scripts/install-deps.sh"
+    )]
+    NoAdapter {
+        /// The backends tried.
+        backends: String,
+        /// wgpu's message.
+        detail: String,
+    },
+    /// The device could not be opened.
+    #[error("cannot open the graphics device: {0}")]
+    Device(String),
+    /// A GPU operation failed.
+    #[error("graphics error: {0}")]
+    Gpu(String),
+    /// An image size out of range.
+    #[error("image size {width}x{height}: --width and --height must each be in [1, {max}]")]
+    Size {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// The largest side the adapter allows.
+        max: u32,
+    },
+    /// A bad option value.
+    #[error("{0}")]
+    Option(String),
+    /// `ffmpeg` is missing.
+    #[error(
+        "--video needs ffmpeg to write landing.mp4, and it is not installed: `apt-get install ffmpeg` (Debian/Ubuntu \
+         package `ffmpeg`), or use --video-format png for a PNG frame sequence"
+    )]
+    FfmpegMissing,
+    /// `ffmpeg` failed.
+    #[error("ffmpeg: {0}")]
+    Ffmpeg(String),
+    /// PNG encoding failed.
+    #[error("encoding an image: {0}")]
+    Encode(String),
+    /// An output could not be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// The largest `--width` or `--height` accepted before asking the adapter.
+pub const MAX_SIDE: u32 = 8192;
+
+/// What `shipland render` is asked for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderRequest {
+    /// Camera name: `overview`, `chase` or `deck`.
+    pub camera: String,
+    /// Image width in pixels.
+    pub width: u32,
+    /// Image height in pixels.
+    pub height: u32,
+    /// Instant of the still (default: the end of the run).
+    pub time_s: Option<f64>,
+    /// Also write the landing as a video.
+    pub video: bool,
+    /// `mp4` (default, through ffmpeg) or `png` (a frame sequence).
+    pub video_format: Option<String>,
+    /// Video frame rate.
+    pub fps: u32,
+    /// Draw the still this many extra times and report the frame rate (render + readback).
+    pub bench_frames: Option<u32>,
+}
+
+impl RenderRequest {
+    /// The still-image defaults: overview, 1920×1080, at the end.
+    pub fn new() -> RenderRequest {
+        RenderRequest {
+            camera: "overview".into(),
+            width: 1920,
+            height: 1080,
+            time_s: None,
+            video: false,
+            video_format: None,
+            fps: 30,
+            bench_frames: None,
+        }
+    }
+
+    /// Checks what can be checked before flying or rendering anything: sizes, names, and that ffmpeg is there
+    /// when an MP4 is asked for. Returns the camera and the video format.
+    pub fn check(&self) -> Result<(CameraKind, Option<VideoFormat>), RenderError> {
+        if self.width == 0 || self.height == 0 || self.width > MAX_SIDE || self.height > MAX_SIDE {
+            return Err(RenderError::Size {
+                width: self.width,
+                height: self.height,
+                max: MAX_SIDE,
+            });
+        }
+        let camera = CameraKind::from_name(&self.camera).ok_or_else(|| {
+            RenderError::Option(format!(
+                "unknown camera `{}`: choose one of {}",
+                self.camera,
+                CameraKind::ALL.map(|k| k.name()).join(", ")
+            ))
+        })?;
+        if let Some(t) = self.time_s {
+            if !t.is_finite() || t < 0.0 {
+                return Err(RenderError::Option(format!(
+                    "--time {t}: must be a finite number of seconds >= 0"
+                )));
+            }
+        }
+        if self.fps == 0 || self.fps > 240 {
+            return Err(RenderError::Option(format!(
+                "--fps {}: must be in [1, 240]",
+                self.fps
+            )));
+        }
+        let format = match &self.video_format {
+            Some(name) => Some(VideoFormat::from_name(name).ok_or_else(|| {
+                RenderError::Option(format!(
+                    "unknown --video-format `{name}`: choose one of {}",
+                    VideoFormat::NAMES.join(", ")
+                ))
+            })?),
+            None => None,
+        };
+        if format.is_some() && !self.video {
+            return Err(RenderError::Option("--video-format needs --video".into()));
+        }
+        let format = self.video.then(|| format.unwrap_or(VideoFormat::Mp4));
+        if format == Some(VideoFormat::Mp4) && !capture::ffmpeg_available() {
+            return Err(RenderError::FfmpegMissing);
+        }
+        Ok((camera, format))
+    }
+}
+
+impl Default for RenderRequest {
+    fn default() -> Self {
+        RenderRequest::new()
+    }
+}
+
+/// What a render made and how long it took.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderReport {
+    /// The adapter used (`llvmpipe (LLVM 15.0.6, 256 bits), Vulkan, Cpu`).
+    pub adapter: String,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+    /// Video frames drawn, and their wall time (render, readback and hand-over to the writer).
+    pub video_frames: Option<(u64, f64)>,
+    /// Video length.
+    pub video_s: Option<f64>,
+    /// Still frames drawn for `bench_frames` and their wall time.
+    pub bench: Option<(u32, f64)>,
+}
+
+/// Renders `run` of `scenario` as asked into `dir`: `scene.png`, and `landing.mp4` (or `frames/`) with `--video`.
+/// Checks everything (request, instant, adapter, image size, folder) before writing; every file appears under its
+/// name only once complete.
+pub fn render_to_dir(
+    scenario: &Scenario,
+    run: &Run,
+    req: &RenderRequest,
+    dir: &Path,
+) -> Result<RenderReport, RenderError> {
+    let (camera, video) = req.check()?;
+    let scene = Scene::from_run(scenario, run);
+    let t = req.time_s.unwrap_or(scene.end_s);
+    if t > scene.end_s + 1e-9 {
+        return Err(RenderError::Option(format!(
+            "--time {t}: must be in [0, {:.2}] s, the span of this run",
+            scene.end_s
+        )));
+    }
+    let gpu = Gpu::headless()?;
+    let mut cap = Capture::new(&gpu, req.width, req.height)?;
+    output::prepare_dir(dir)?;
+    let opts = DrawOptions::new(camera);
+    let mut report = RenderReport {
+        adapter: gpu.describe(),
+        files: Vec::new(),
+        video_frames: None,
+        video_s: None,
+        bench: None,
+    };
+
+    // the still, encoded on another thread while the video (if any) renders
+    let mut still = Vec::new();
+    cap.frame(&gpu, &scene, &scene.snapshot(t), &opts, &mut still)?;
+    let (w, h) = cap.size();
+    let png_path = dir.join("scene.png");
+    let png_job = {
+        let path = png_path.clone();
+        std::thread::spawn(move || -> Result<(), RenderError> {
+            let png = capture::encode_png(&still, w, h, false)?;
+            output::write_atomic(&path, &png)?;
+            Ok(())
+        })
+    };
+
+    if let Some(n) = req.bench_frames {
+        let mut buf = Vec::new();
+        let t0 = Instant::now();
+        for i in 0..n {
+            // a moving instant, so nothing is cached between frames
+            let ti = scene.end_s * (i as f64 + 0.5) / n.max(1) as f64;
+            cap.frame(&gpu, &scene, &scene.snapshot(ti), &opts, &mut buf)?;
+        }
+        report.bench = Some((n, t0.elapsed().as_secs_f64()));
+    }
+
+    let video_result = match video {
+        Some(format) => render_video(&gpu, &mut cap, &scene, &opts, format, req.fps, dir).map(Some),
+        None => Ok(None),
+    };
+    let png_result = png_job
+        .join()
+        .unwrap_or_else(|_| Err(RenderError::Encode("the PNG encoder panicked".into())));
+    if png_result.is_err() || video_result.is_err() {
+        // no partial outputs
+        let _ = std::fs::remove_file(&png_path);
+        if let Ok(Some((path, _, _, _))) = &video_result {
+            let _ = std::fs::remove_file(path);
+            let _ = std::fs::remove_dir_all(path);
+        }
+    }
+    png_result?;
+    report.files.push(png_path);
+    if let Some((path, frames, wall, length)) = video_result? {
+        report.files.push(path);
+        report.video_frames = Some((frames, wall));
+        report.video_s = Some(length);
+    }
+    Ok(report)
+}
+
+/// The landing at `fps`, real time, from t = 0 to the end of the run. Returns the path, frames, wall time, length.
+fn render_video(
+    gpu: &Gpu,
+    cap: &mut Capture,
+    scene: &Scene,
+    opts: &DrawOptions,
+    format: VideoFormat,
+    fps: u32,
+    dir: &Path,
+) -> Result<(PathBuf, u64, f64, f64), RenderError> {
+    let (w, h) = cap.size();
+    let frames = (scene.end_s * fps as f64).ceil() as u64 + 1;
+    let mut writer = VideoWriter::start(dir, format, w, h, fps)?;
+    let t0 = Instant::now();
+    for i in 0..frames {
+        let t = (i as f64 / fps as f64).min(scene.end_s);
+        let mut buf = writer.buffer();
+        cap.frame(gpu, scene, &scene.snapshot(t), opts, &mut buf)?;
+        writer.push(buf)?;
+    }
+    let path = writer.finish()?;
+    Ok((
+        path,
+        frames,
+        t0.elapsed().as_secs_f64(),
+        frames as f64 / fps as f64,
+    ))
+}
