@@ -1,5 +1,5 @@
 // Wide lines: each segment instance becomes a screen-space quad, `params.x` pixels wide (at 1080 rows), with square
-// caps so consecutive segments join. Dashes come from the path length carried by the segment's ends.
+// caps so consecutive segments join, and soft edges one pixel wide (anti-aliased without MSAA too). Dashes come from the path length carried by the segment's ends.
 
 struct LineIn {
     @location(0) a: vec4<f32>,
@@ -13,6 +13,9 @@ struct LineOut {
     @location(0) color: vec4<f32>,
     @location(1) dist: f32,
     @location(2) @interpolate(flat) dash: vec2<f32>,
+    // signed distance from the centre line across the quad (pixels), and the half width: edge anti-aliasing
+    @location(3) @interpolate(linear) across: f32,
+    @location(4) @interpolate(flat) half_width: f32,
 };
 
 @vertex
@@ -32,6 +35,8 @@ fn vs_main(@builtin(vertex_index) vi: u32, inst: LineIn) -> LineOut {
         out.color = vec4<f32>(0.0);
         out.dist = 0.0;
         out.dash = vec2<f32>(0.0, 1.0);
+        out.across = 0.0;
+        out.half_width = 0.0;
         return out;
     }
     if (c0.w < eps) {
@@ -54,7 +59,9 @@ fn vs_main(@builtin(vertex_index) vi: u32, inst: LineIn) -> LineOut {
         dir = delta / len;
     }
     let nrm = vec2<f32>(-dir.y, dir.x);
-    let w = inst.params.x * view.viewport.z * 0.5;
+    let hw = inst.params.x * view.viewport.z * 0.5;
+    // one pixel wider than asked, for the soft edge
+    let w = hw + 1.0;
     var c = c0;
     var d = d0;
     if (e > 0.5) {
@@ -66,6 +73,8 @@ fn vs_main(@builtin(vertex_index) vi: u32, inst: LineIn) -> LineOut {
     out.color = inst.color;
     out.dist = d;
     out.dash = vec2<f32>(inst.params.y * view.viewport.w, inst.params.z);
+    out.across = s * w;
+    out.half_width = hw;
     return out;
 }
 
@@ -74,5 +83,6 @@ fn fs_main(in: LineOut) -> @location(0) vec4<f32> {
     if (in.dash.x > 0.0 && fract(in.dist / in.dash.x) > in.dash.y) {
         discard;
     }
-    return in.color;
+    let coverage = clamp(in.half_width + 0.5 - abs(in.across), 0.0, 1.0);
+    return vec4<f32>(in.color.rgb, in.color.a * coverage);
 }

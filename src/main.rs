@@ -289,11 +289,14 @@ fn real_main(cli: Cli) -> Result<()> {
             let run = sim::run(&s, kind)?;
             let report = shipland::render::render_to_dir(&s, &run, &req, &out)?;
             println!("adapter: {}", report.adapter);
-            if let Some((n, wall)) = report.bench {
+            for (label, (n, wall)) in ["4x MSAA (scene.png)", "no MSAA (video)"]
+                .iter()
+                .zip(report.bench.iter().flatten())
+            {
                 println!(
-                    "{n} frames {width}x{height} in {wall:.3} s: {:.1} frames/s, {:.2} ms a frame (render + readback)",
-                    n as f64 / wall,
-                    wall * 1e3 / n as f64
+                    "{n} frames {width}x{height}, {label}, in {wall:.3} s: {:.1} frames/s, {:.2} ms a frame (render + readback)",
+                    *n as f64 / wall,
+                    wall * 1e3 / *n as f64
                 );
             }
             if let (Some((n, wall)), Some(len)) = (report.video_frames, report.video_s) {

@@ -38,13 +38,13 @@ pub struct Capture {
 }
 
 impl Capture {
-    /// A capture of `width × height` pixels on `gpu`.
-    pub fn new(gpu: &Gpu, width: u32, height: u32) -> Result<Capture, RenderError> {
+    /// A capture of `width × height` pixels on `gpu`, with 4× MSAA or without.
+    pub fn new(gpu: &Gpu, width: u32, height: u32, msaa: bool) -> Result<Capture, RenderError> {
         let max = gpu.max_texture_side();
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size { width, height, max });
         }
-        let renderer = Renderer::new(&gpu.adapter, &gpu.device, &gpu.queue, FORMAT);
+        let renderer = Renderer::new(&gpu.adapter, &gpu.device, &gpu.queue, FORMAT, msaa);
         let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("capture"),
             size: wgpu::Extent3d {

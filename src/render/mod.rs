@@ -191,8 +191,9 @@ pub struct RenderReport {
     pub video_frames: Option<(u64, f64)>,
     /// Video length.
     pub video_s: Option<f64>,
-    /// Still frames drawn for `bench_frames` and their wall time.
-    pub bench: Option<(u32, f64)>,
+    /// Still frames drawn for `bench_frames` and their wall time: with 4× MSAA (as `scene.png`) and without (as the
+    /// video's frames).
+    pub bench: Option<[(u32, f64); 2]>,
 }
 
 /// Renders `run` of `scenario` as asked into `dir`: `scene.png`, and `landing.mp4` (or `frames/`) with `--video`.
@@ -214,7 +215,12 @@ pub fn render_to_dir(
         )));
     }
     let gpu = Gpu::headless()?;
-    let mut cap = Capture::new(&gpu, req.width, req.height)?;
+    let mut cap = Capture::new(&gpu, req.width, req.height, true)?;
+    // the video's frames: no MSAA (on lavapipe 4x MSAA triples a frame's cost); lines keep their soft edges
+    let mut video_cap = match (video.is_some(), req.bench_frames.is_some()) {
+        (false, false) => None,
+        _ => Some(Capture::new(&gpu, req.width, req.height, false)?),
+    };
     output::prepare_dir(dir)?;
     let opts = DrawOptions::new(camera);
     let mut report = RenderReport {
@@ -239,20 +245,25 @@ pub fn render_to_dir(
         })
     };
 
-    if let Some(n) = req.bench_frames {
+    if let (Some(n), Some(vcap)) = (req.bench_frames, video_cap.as_mut()) {
         let mut buf = Vec::new();
-        let t0 = Instant::now();
-        for i in 0..n {
-            // a moving instant, so nothing is cached between frames
-            let ti = scene.end_s * (i as f64 + 0.5) / n.max(1) as f64;
-            cap.frame(&gpu, &scene, &scene.snapshot(ti), &opts, &mut buf)?;
+        let mut out = [(n, 0.0); 2];
+        for (k, c) in [&mut cap, vcap].into_iter().enumerate() {
+            c.frame(&gpu, &scene, &scene.snapshot(0.0), &opts, &mut buf)?;
+            let t0 = Instant::now();
+            for i in 0..n {
+                // a moving instant, so nothing is cached between frames
+                let ti = scene.end_s * (i as f64 + 0.5) / n.max(1) as f64;
+                c.frame(&gpu, &scene, &scene.snapshot(ti), &opts, &mut buf)?;
+            }
+            out[k].1 = t0.elapsed().as_secs_f64();
         }
-        report.bench = Some((n, t0.elapsed().as_secs_f64()));
+        report.bench = Some(out);
     }
 
-    let video_result = match video {
-        Some(format) => render_video(&gpu, &mut cap, &scene, &opts, format, req.fps, dir).map(Some),
-        None => Ok(None),
+    let video_result = match (video, video_cap.as_mut()) {
+        (Some(format), Some(vcap)) => render_video(&gpu, vcap, &scene, &opts, format, req.fps, dir).map(Some),
+        _ => Ok(None),
     };
     let png_result = png_job
         .join()

@@ -141,6 +141,7 @@ pub struct Renderer {
     samples: u32,
     view_buf: wgpu::Buffer,
     view_bgs: Vec<wgpu::BindGroup>,
+    sky_pipe: wgpu::RenderPipeline,
     sea_pipe: wgpu::RenderPipeline,
     mesh_pipe: wgpu::RenderPipeline,
     mesh_alpha_pipe: wgpu::RenderPipeline,
@@ -172,12 +173,14 @@ fn shader(device: &wgpu::Device, label: &str, src: &str) -> wgpu::ShaderModule {
 
 impl Renderer {
     /// A renderer for targets of `format` (an sRGB format such as `Rgba8UnormSrgb` gives the intended colours).
-    /// Uses 4× MSAA where the adapter supports it for that format.
+    /// With `msaa`, 4× MSAA where the adapter supports it for that format (on lavapipe it triples the cost of a
+    /// frame; lines have soft edges either way).
     pub fn new(
         adapter: &wgpu::Adapter,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         format: wgpu::TextureFormat,
+        msaa: bool,
     ) -> Renderer {
         let msaa_ok = adapter
             .get_texture_format_features(format)
@@ -187,7 +190,7 @@ impl Renderer {
                 .get_texture_format_features(DEPTH_FORMAT)
                 .flags
                 .sample_count_supported(4);
-        let samples = if msaa_ok { 4 } else { 1 };
+        let samples = if msaa && msaa_ok { 4 } else { 1 };
 
         let view_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("view"),
@@ -362,13 +365,34 @@ impl Renderer {
             })
         };
         use wgpu::CompareFunction as C;
+        let sky_pipe = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("sky"),
+            layout: Some(&layout3d),
+            vertex: wgpu::VertexState {
+                module: &sea_sm,
+                entry_point: Some("vs_sky"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: prim,
+            depth_stencil: depth(true, C::Always),
+            multisample: ms,
+            fragment: Some(wgpu::FragmentState {
+                module: &sea_sm,
+                entry_point: Some("fs_sky"),
+                compilation_options: Default::default(),
+                targets: &opaque_t,
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
         let sea_pipe = pipeline(
             "sea",
             &layout3d,
             &sea_sm,
             &[],
             &opaque_t,
-            depth(true, C::Always),
+            depth(true, C::GreaterEqual),
         );
         let mesh_pipe = pipeline(
             "mesh",
@@ -430,6 +454,7 @@ impl Renderer {
             samples,
             view_buf,
             view_bgs,
+            sky_pipe,
             sea_pipe,
             mesh_pipe,
             mesh_alpha_pipe,
@@ -687,13 +712,16 @@ impl Renderer {
             pass.set_viewport(x, y, vw, vh, 0.0, 1.0);
             pass.set_scissor_rect(x as u32, y as u32, vw as u32, vh as u32);
             pass.set_bind_group(0, &self.view_bgs[i], &[]);
-            pass.set_pipeline(&self.sea_pipe);
+            pass.set_pipeline(&self.sky_pipe);
             pass.draw(0..3, 0..1);
             pass.set_pipeline(&self.mesh_pipe);
             pass.set_vertex_buffer(0, self.mesh_buf.buf.slice(..));
             if !d.tris_opaque.is_empty() {
                 pass.draw(d.tris_opaque.clone(), 0..1);
             }
+            // the sea after the opaque meshes: the hull hides what it covers, and the depth test skips it
+            pass.set_pipeline(&self.sea_pipe);
+            pass.draw(0..6, 0..1);
             if !d.tris_alpha.is_empty() {
                 pass.set_pipeline(&self.mesh_alpha_pipe);
                 pass.draw(d.tris_alpha.clone(), 0..1);
