@@ -245,13 +245,15 @@ pub struct VideoWriter {
 }
 
 impl VideoWriter {
-    /// Starts writing `width × height` frames at `fps` as `format` into `dir` (`landing.mp4` or `frames/`).
+    /// Starts writing `width × height` frames at `fps` as `format` into `dir`: `landing.mp4` (scaled by ffmpeg to
+    /// `out_size`, rounded down to even sides) or `frames/` (at the frames' size).
     /// Nothing appears under its final name until [`VideoWriter::finish`] succeeds.
     pub fn start(
         dir: &Path,
         format: VideoFormat,
         width: u32,
         height: u32,
+        out_size: (u32, u32),
         fps: u32,
     ) -> Result<VideoWriter, RenderError> {
         let pid = std::process::id();
@@ -281,11 +283,15 @@ impl VideoWriter {
                     .args([
                         "-an",
                         "-vf",
-                        "crop=trunc(iw/2)*2:trunc(ih/2)*2",
+                        &format!(
+                            "scale={}:{}:flags=bicubic",
+                            out_size.0 & !1,
+                            out_size.1 & !1
+                        ),
                         "-c:v",
                         "libx264",
                     ])
-                    .args(["-preset", "veryfast", "-crf", "20", "-pix_fmt", "yuv420p"])
+                    .args(["-preset", "ultrafast", "-crf", "21", "-pix_fmt", "yuv420p"])
                     .args([
                         "-fflags",
                         "+bitexact",

@@ -216,10 +216,18 @@ pub fn render_to_dir(
     }
     let gpu = Gpu::headless()?;
     let mut cap = Capture::new(&gpu, req.width, req.height, true)?;
-    // the video's frames: no MSAA (on lavapipe 4x MSAA triples a frame's cost); lines keep their soft edges
-    let mut video_cap = match (video.is_some(), req.bench_frames.is_some()) {
-        (false, false) => None,
-        _ => Some(Capture::new(&gpu, req.width, req.height, false)?),
+    // the video's frames: no MSAA (on lavapipe 4x MSAA triples a frame's cost; lines keep their soft edges), and
+    // above 640x360 drawn at two thirds of the size and scaled up by ffmpeg, so a CPU renders it in real time
+    let mut video_cap = match video {
+        Some(format) => {
+            let (vw, vh) = video_internal_size(req.width, req.height, format);
+            Some(Capture::new(&gpu, vw, vh, false)?)
+        }
+        None => None,
+    };
+    let mut bench_cap = match req.bench_frames {
+        Some(_) => Some(Capture::new(&gpu, req.width, req.height, false)?),
+        None => None,
     };
     output::prepare_dir(dir)?;
     let opts = DrawOptions::new(camera);
@@ -245,7 +253,7 @@ pub fn render_to_dir(
         })
     };
 
-    if let (Some(n), Some(vcap)) = (req.bench_frames, video_cap.as_mut()) {
+    if let (Some(n), Some(vcap)) = (req.bench_frames, bench_cap.as_mut()) {
         let mut buf = Vec::new();
         let mut out = [(n, 0.0); 2];
         for (k, c) in [&mut cap, vcap].into_iter().enumerate() {
@@ -262,7 +270,17 @@ pub fn render_to_dir(
     }
 
     let video_result = match (video, video_cap.as_mut()) {
-        (Some(format), Some(vcap)) => render_video(&gpu, vcap, &scene, &opts, format, req.fps, dir).map(Some),
+        (Some(format), Some(vcap)) => render_video(
+            &gpu,
+            vcap,
+            &scene,
+            &opts,
+            format,
+            (req.width, req.height),
+            req.fps,
+            dir,
+        )
+        .map(Some),
         _ => Ok(None),
     };
     let png_result = png_job
@@ -286,19 +304,34 @@ pub fn render_to_dir(
     Ok(report)
 }
 
+/// The size video frames are drawn at: two thirds of the asked size above 640x360 for MP4 (ffmpeg scales them
+/// back up), the asked size otherwise.
+pub fn video_internal_size(width: u32, height: u32, format: VideoFormat) -> (u32, u32) {
+    if format == VideoFormat::Mp4 && width as u64 * height as u64 > 640 * 360 {
+        (
+            ((width * 2 / 3) & !1).max(2),
+            ((height * 2 / 3) & !1).max(2),
+        )
+    } else {
+        (width, height)
+    }
+}
+
 /// The landing at `fps`, real time, from t = 0 to the end of the run. Returns the path, frames, wall time, length.
+#[allow(clippy::too_many_arguments)]
 fn render_video(
     gpu: &Gpu,
     cap: &mut Capture,
     scene: &Scene,
     opts: &DrawOptions,
     format: VideoFormat,
+    out_size: (u32, u32),
     fps: u32,
     dir: &Path,
 ) -> Result<(PathBuf, u64, f64, f64), RenderError> {
     let (w, h) = cap.size();
     let frames = (scene.end_s * fps as f64).ceil() as u64 + 1;
-    let mut writer = VideoWriter::start(dir, format, w, h, fps)?;
+    let mut writer = VideoWriter::start(dir, format, w, h, out_size, fps)?;
     let t0 = Instant::now();
     for i in 0..frames {
         let t = (i as f64 / fps as f64).min(scene.end_s);

@@ -687,7 +687,7 @@ impl Renderer {
                 depth_slice: None,
                 resolve_target: resolve,
                 ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                    load: wgpu::LoadOp::Clear(sky_clear()),
                     store: if resolve.is_some() {
                         wgpu::StoreOp::Discard
                     } else {
@@ -712,8 +712,11 @@ impl Renderer {
             pass.set_viewport(x, y, vw, vh, 0.0, 1.0);
             pass.set_scissor_rect(x as u32, y as u32, vw as u32, vh as u32);
             pass.set_bind_group(0, &self.view_bgs[i], &[]);
-            pass.set_pipeline(&self.sky_pipe);
-            pass.draw(0..3, 0..1);
+            // the main view starts from the clear (the sky's horizon colour); an inset resets its depth with the sky
+            if i > 0 {
+                pass.set_pipeline(&self.sky_pipe);
+                pass.draw(0..3, 0..1);
+            }
             pass.set_pipeline(&self.mesh_pipe);
             pass.set_vertex_buffer(0, self.mesh_buf.buf.slice(..));
             if !d.tris_opaque.is_empty() {
@@ -1049,6 +1052,19 @@ impl Overlay<'_> {
     }
 }
 
+/// The sky's colour at the horizon, as the clear colour (linear).
+fn sky_clear() -> wgpu::Color {
+    let c = SKY_HORIZON.linear();
+    wgpu::Color {
+        r: c[0] as f64,
+        g: c[1] as f64,
+        b: c[2] as f64,
+        a: 1.0,
+    }
+}
+
+const SKY_HORIZON: Rgba = Rgba::rgb(200, 216, 232);
+
 fn view_uniform(
     cam: &Camera,
     scene: &Scene,
@@ -1075,7 +1091,7 @@ fn view_uniform(
             grid,
         ],
         sky_top: Rgba::rgb(110, 160, 215).linear(),
-        sky_horizon: Rgba::rgb(212, 224, 234).linear(),
+        sky_horizon: SKY_HORIZON.linear(),
         sea_deep: Rgba::rgb(24, 66, 104).linear(),
         sea_light: Rgba::rgb(44, 100, 140).linear(),
     }

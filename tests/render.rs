@@ -1,0 +1,283 @@
+//! The 3D renderer, headless on a real adapter (Mesa's lavapipe where there is no GPU): golden images of the paper
+//! preset, the colours the paper's figure has, readback of rows that need padding, determinism, the video, and bad
+//! input. These tests never skip: without an adapter they fail and name the package to install.
+//!
+//! Regenerate the golden images in `screenshots/` with
+//! `SHIPLAND_BLESS=1 cargo test --release --test render golden`.
+
+#![cfg(feature = "render")]
+
+use shipland::render::{
+    CameraKind, Capture, DrawOptions, Gpu, RenderError, RenderRequest, Scene, render_to_dir,
+};
+use shipland::scenario::{ControllerKind, Scenario};
+use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
+
+fn paper_scene() -> &'static (Scenario, shipland::sim::Run, Scene) {
+    static S: OnceLock<(Scenario, shipland::sim::Run, Scene)> = OnceLock::new();
+    S.get_or_init(|| {
+        let s = Scenario::paper();
+        let run = shipland::sim::run(&s, ControllerKind::SmcDob).expect("the paper preset flies");
+        let scene = Scene::from_run(&s, &run);
+        (s, run, scene)
+    })
+}
+
+fn gpu() -> Gpu {
+    // SAFETY of the environment: only sets a variable the Vulkan loader reads, before any thread uses it
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", "/tmp") };
+    }
+    match Gpu::headless() {
+        Ok(g) => g,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn render(gpu: &Gpu, camera: CameraKind, w: u32, h: u32, t: Option<f64>) -> Vec<u8> {
+    let (_, _, scene) = paper_scene();
+    let mut cap = Capture::new(gpu, w, h, true).expect("capture");
+    let mut out = Vec::new();
+    let snap = scene.snapshot(t.unwrap_or(scene.end_s));
+    cap.frame(gpu, scene, &snap, &DrawOptions::new(camera), &mut out)
+        .expect("frame");
+    out
+}
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("{}: {e} (regenerate with SHIPLAND_BLESS=1)", path.display()))
+        .to_rgb8();
+    (img.width(), img.height(), img.into_raw())
+}
+
+fn rgb_of(rgba: &[u8]) -> Vec<u8> {
+    rgba.chunks_exact(4)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect()
+}
+
+/// Compares with the golden PNG: the mean absolute difference per channel and the share of pixels that differ by
+/// more than 48 in some channel must stay small (driver differences move edges by a pixel, not the picture).
+fn check_golden(name: &str, rgba: &[u8], w: u32, h: u32) {
+    let path = root().join("screenshots").join(name);
+    if std::env::var_os("SHIPLAND_BLESS").is_some() {
+        let png = shipland::render::capture::encode_png(rgba, w, h, false).unwrap();
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(&path, png).unwrap();
+        return;
+    }
+    let (gw, gh, golden) = read_png(&path);
+    assert_eq!((gw, gh), (w, h), "{name}: golden size");
+    let got = rgb_of(rgba);
+    let mut sum = 0u64;
+    let mut bad = 0usize;
+    let mut diff = Vec::with_capacity(got.len());
+    for (a, b) in got.chunks_exact(3).zip(golden.chunks_exact(3)) {
+        let d = (0..3)
+            .map(|i| (a[i] as i32 - b[i] as i32).unsigned_abs())
+            .collect::<Vec<_>>();
+        sum += d.iter().map(|&x| x as u64).sum::<u64>();
+        let m = *d.iter().max().unwrap();
+        if m > 48 {
+            bad += 1;
+        }
+        let v = (m * 4).min(255) as u8;
+        diff.extend_from_slice(&[v, v, v]);
+    }
+    let n = (w * h) as f64;
+    let mean = sum as f64 / (n * 3.0);
+    let bad_share = bad as f64 / n;
+    if mean > 2.0 || bad_share > 0.005 {
+        let out = root().join("target").join("render-test-diffs");
+        std::fs::create_dir_all(&out).unwrap();
+        let rgba_diff: Vec<u8> = diff
+            .chunks_exact(3)
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect();
+        let d = shipland::render::capture::encode_png(&rgba_diff, w, h, true).unwrap();
+        std::fs::write(out.join(format!("diff-{name}")), d).unwrap();
+        let g = shipland::render::capture::encode_png(rgba, w, h, true).unwrap();
+        std::fs::write(out.join(format!("got-{name}")), g).unwrap();
+        panic!(
+            "{name}: mean difference {mean:.3} per channel (limit 2.0), {:.3} % of pixels off by more than 48 \
+             (limit 0.5 %); wrote {}/diff-{name} and got-{name}",
+            bad_share * 100.0,
+            out.display()
+        );
+    }
+}
+
+fn colour_shares(rgba: &[u8]) -> (f64, f64, f64, usize) {
+    let (mut g, mut r, mut k) = (0usize, 0usize, 0usize);
+    let mut bins = std::collections::HashSet::new();
+    for p in rgba.chunks_exact(4) {
+        let (pr, pg, pb) = (p[0] as i32, p[1] as i32, p[2] as i32);
+        bins.insert((pr / 8, pg / 8, pb / 8));
+        if pg > 120 && pg > pr + 50 && pg > pb + 30 {
+            g += 1;
+        }
+        if pr > 150 && pr > pg + 80 && pr > pb + 80 {
+            r += 1;
+        }
+        if (pr - pg).abs() < 12 && (pg - pb).abs() < 12 && pr > 90 && pr < 200 {
+            k += 1;
+        }
+    }
+    let n = (rgba.len() / 4) as f64;
+    (g as f64 / n, r as f64 / n, k as f64 / n, bins.len())
+}
+
+#[test]
+fn golden_overview_1080p_has_the_papers_colours() {
+    let gpu = gpu();
+    println!("adapter: {}", gpu.describe());
+    let img = render(&gpu, CameraKind::Overview, 1920, 1080, None);
+    let (green, red, grey, bins) = colour_shares(&img);
+    assert!(bins >= 64, "only {bins} colour bins");
+    // the actual path (green), the target star (red), the nominal path (grey) each cover a visible area
+    assert!(
+        green > 1e-3,
+        "green (actual path) covers {:.4} % of the picture",
+        green * 100.0
+    );
+    assert!(red > 2e-4, "red (target star) covers {:.4} %", red * 100.0);
+    assert!(
+        grey > 1e-3,
+        "grey (nominal path) covers {:.4} %",
+        grey * 100.0
+    );
+    check_golden("paper-overview.png", &img, 1920, 1080);
+}
+
+#[test]
+fn golden_chase_and_deck_with_padded_rows() {
+    // 1000 pixels = 4000 bytes a row, padded to 4096 in the staging buffer: a wrong stride would shear the picture
+    let gpu = gpu();
+    let chase = render(&gpu, CameraKind::Chase, 1000, 560, Some(30.0));
+    assert_eq!(chase.len(), 1000 * 560 * 4);
+    check_golden("paper-chase.png", &chase, 1000, 560);
+    let deck = render(&gpu, CameraKind::Deck, 1000, 560, Some(50.0));
+    check_golden("paper-deck.png", &deck, 1000, 560);
+    // the deck view shows the red star large
+    let (_, red, _, _) = colour_shares(&deck);
+    assert!(
+        red > 0.005,
+        "red star covers {:.3} % of the deck view",
+        red * 100.0
+    );
+}
+
+#[test]
+fn same_pixels_twice() {
+    let gpu = gpu();
+    let a = render(&gpu, CameraKind::Overview, 640, 360, Some(20.5));
+    let b = render(&gpu, CameraKind::Overview, 640, 360, Some(20.5));
+    assert!(a == b, "two renders of the same instant differ");
+}
+
+#[test]
+fn render_to_dir_writes_scene_png_and_rejects_bad_input() {
+    let (s, run, _) = paper_scene();
+    let tmp = std::env::temp_dir().join(format!("shipland-render-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+
+    // width 0: a size error, and no folder made
+    let mut req = RenderRequest::new();
+    req.width = 0;
+    let e = render_to_dir(s, run, &req, &tmp.join("w0")).unwrap_err();
+    assert!(matches!(e, RenderError::Size { width: 0, .. }), "{e}");
+    assert!(e.to_string().contains("--width"), "{e}");
+    assert!(!tmp.join("w0").exists());
+
+    // a camera that does not exist: the error lists the cameras
+    let mut req = RenderRequest::new();
+    req.camera = "drone".into();
+    let e = render_to_dir(s, run, &req, &tmp.join("cam")).unwrap_err();
+    assert!(e.to_string().contains("overview, chase, deck"), "{e}");
+    assert!(!tmp.join("cam").exists());
+
+    // a time after the run
+    let mut req = RenderRequest::new();
+    req.time_s = Some(500.0);
+    let e = render_to_dir(s, run, &req, &tmp.join("late")).unwrap_err();
+    assert!(e.to_string().contains("--time 500"), "{e}");
+
+    // an output folder below a file cannot be made: an error, and nothing written
+    std::fs::create_dir_all(&tmp).unwrap();
+    std::fs::write(tmp.join("a-file"), b"x").unwrap();
+    let mut req = RenderRequest::new();
+    req.width = 320;
+    req.height = 180;
+    let bad = tmp.join("a-file").join("out");
+    let e = render_to_dir(s, run, &req, &bad).unwrap_err();
+    assert!(
+        e.to_string().contains("cannot write to output folder"),
+        "{e}"
+    );
+
+    // and a good one
+    let good = tmp.join("good");
+    let rep = render_to_dir(s, run, &req, &good).unwrap();
+    let (w, h, _) = read_png(&good.join("scene.png"));
+    assert_eq!((w, h), (320, 180));
+    assert_eq!(rep.files, vec![good.join("scene.png")]);
+    let names: Vec<_> = std::fs::read_dir(&good)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        names.len(),
+        1,
+        "only scene.png, no temporary files: {names:?}"
+    );
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+#[test]
+fn video_of_the_landing_lasts_as_long_as_the_landing() {
+    if !shipland::render::capture::ffmpeg_available() {
+        panic!(
+            "ffmpeg is not installed: apt-get install ffmpeg (scripts/install-deps.sh installs it)"
+        );
+    }
+    let (s, run, scene) = paper_scene();
+    let tmp = std::env::temp_dir().join(format!("shipland-video-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let mut req = RenderRequest::new();
+    req.width = 320;
+    req.height = 180;
+    req.video = true;
+    let rep = render_to_dir(s, run, &req, &tmp).unwrap();
+    let mp4 = tmp.join("landing.mp4");
+    assert!(rep.files.contains(&mp4));
+    let out = std::process::Command::new("ffprobe")
+        .args([
+            "-v",
+            "error",
+            "-show_entries",
+            "format=duration",
+            "-of",
+            "csv=p=0",
+        ])
+        .arg(&mp4)
+        .output()
+        .expect("ffprobe comes with ffmpeg");
+    let dur: f64 = String::from_utf8_lossy(&out.stdout)
+        .trim()
+        .parse()
+        .expect("a duration");
+    assert!(
+        (dur - scene.end_s).abs() < 0.2,
+        "video lasts {dur:.2} s, the landing {:.2} s",
+        scene.end_s
+    );
+    let (frames, _) = rep.video_frames.unwrap();
+    assert_eq!(frames, (scene.end_s * 30.0).ceil() as u64 + 1);
+    let _ = std::fs::remove_dir_all(&tmp);
+}
