@@ -217,7 +217,7 @@ pub fn render_to_dir(
     let gpu = Gpu::headless()?;
     let mut cap = Capture::new(&gpu, req.width, req.height, true)?;
     // the video's frames: no MSAA (on lavapipe 4x MSAA triples a frame's cost; lines keep their soft edges), and
-    // above 640x360 drawn at two thirds of the size and scaled up by ffmpeg, so a CPU renders it in real time
+    // above 640x360 drawn at half the size and scaled up by ffmpeg, so a CPU renders it in real time
     let mut video_cap = match video {
         Some(format) => {
             let (vw, vh) = video_internal_size(req.width, req.height, format);
@@ -304,7 +304,7 @@ pub fn render_to_dir(
     Ok(report)
 }
 
-/// The size video frames are drawn at: two thirds of the asked size above 640x360 for MP4 (ffmpeg scales them
+/// The size video frames are drawn at: half the asked size above 640x360 for MP4 (ffmpeg scales them
 /// back up), the asked size otherwise.
 pub fn video_internal_size(width: u32, height: u32, format: VideoFormat) -> (u32, u32) {
     if format == VideoFormat::Mp4 && width as u64 * height as u64 > 640 * 360 {
