@@ -27,6 +27,8 @@ pub mod psd;
 pub mod reference;
 pub mod report;
 pub mod rng;
+#[cfg(feature = "render")]
+pub mod render;
 pub mod scenario;
 pub mod sea;
 pub mod ship;
