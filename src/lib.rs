@@ -25,10 +25,10 @@ pub mod metrics;
 pub mod output;
 pub mod psd;
 pub mod reference;
-pub mod report;
-pub mod rng;
 #[cfg(feature = "render")]
 pub mod render;
+pub mod report;
+pub mod rng;
 pub mod scenario;
 pub mod sea;
 pub mod ship;

@@ -7,16 +7,6 @@ use crate::ship::ShipGeometry;
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Registers the embedded DejaVu Sans as plotters' `sans-serif` (once per process).
-pub fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        let bytes: &'static [u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
-        plotters::style::register_font("sans-serif", FontStyle::Normal, bytes)
-            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font is valid"));
-    });
-}
-
 /// Draws the dispersion plot of `rows` (touchdown points relative to the target, deck frame) into a PNG at `path`,
 /// written atomically.
 pub fn dispersion_png(
@@ -25,32 +15,15 @@ pub fn dispersion_png(
     deck: &ShipGeometry,
     title: &str,
 ) -> Result<(), OutputError> {
-    register_font();
-    let (w, h) = (1400u32, 1000u32);
-    let mut buf = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        draw(&root, rows, deck, title).map_err(|e| OutputError::File {
-            path: path.to_path_buf(),
-            source: std::io::Error::other(format!("drawing failed: {e}")),
-        })?;
-        root.present().map_err(|e| OutputError::File {
-            path: path.to_path_buf(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
-    }
-    let png = crate::batch::plot::encode_png(&buf, w, h);
+    let what = "dispersion.png";
+    let png = crate::report::plots::render_png(what, (1400, 1000), |root| {
+        draw(root, rows, deck, title).map_err(crate::report::plots::draw_err(what))
+    })
+    .map_err(|e| OutputError::File {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
     crate::output::write_atomic(path, &png)
-}
-
-/// Encodes an RGB8 buffer as PNG bytes.
-pub fn encode_png(rgb: &[u8], w: u32, h: u32) -> Vec<u8> {
-    use image::ImageEncoder;
-    let mut out = Vec::new();
-    image::codecs::png::PngEncoder::new(&mut out)
-        .write_image(rgb, w, h, image::ExtendedColorType::Rgb8)
-        .expect("encoding an in-memory RGB buffer as PNG cannot fail");
-    out
 }
 
 fn draw<DB: DrawingBackend>(
@@ -59,7 +32,6 @@ fn draw<DB: DrawingBackend>(
     deck: &ShipGeometry,
     title: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    root.fill(&WHITE)?;
     let root = root.margin(10, 0, 0, 0).titled(title, ("sans-serif", 30))?;
     let (left, right) = root.split_horizontally(root.dim_in_pixel().0 * 11 / 20);
     let pts: Vec<(f64, f64, &str)> = rows
