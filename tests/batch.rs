@@ -213,7 +213,13 @@ fn ctrl_c_leaves_a_valid_partial_result_that_resume_completes() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    // interrupt once a few landings are journalled (however fast this machine is)
+    let journal = out.join("runs.journal.csv");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < 4 {
+        assert!(t0.elapsed().as_secs() < 120, "no landing finished in 120 s");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
