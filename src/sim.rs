@@ -1,7 +1,7 @@
 //! The fixed-step loop of one landing: ship motion into the world, wind into drag, reference into the controller,
 //! actuator into forces, rapier's step, contacts into touchdown detection and a named outcome.
 //!
-//! Each physics step (1 kHz by default): the actuator lag advances, the wind models advance and give the drag force,
+//! Each physics step (500 Hz in the paper preset, 1 kHz in `sea-state-5`): the actuator lag advances, the wind models advance and give the drag force,
 //! the attitude loop gives a torque, the ship's next kinematic pose is set, and rapier steps. Every
 //! `physics_rate / control_rate` steps the controller runs (zero-order hold). Every `physics_rate / log_rate` steps a
 //! [`Sample`] is recorded into a buffer allocated before the loop: no allocation and no I/O in the loop.
@@ -168,7 +168,8 @@ pub const NEAR_SHIP_LENGTHS: f64 = 0.5;
 /// Margin beyond the ship's length at which its body is parked (heave, pitch and roll move its ends a few metres).
 pub const PARK_MARGIN_M: f64 = 30.0;
 
-/// CCD is on near the ship only above this speed relative to the deck: at 1 kHz, 5 mm a step.
+/// CCD is on near the ship only above this speed relative to the deck: 10 mm a step at 500 Hz, a fifth of a gear
+/// foot's radius.
 pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
 
 /// A loss of contact shorter than this is contact chatter, not a bounce.

@@ -126,7 +126,7 @@ impl World {
         let mut physics = PhysicsWorld::default();
         physics.gravity = DVec3::new(0.0, 0.0, -gravity_mps2);
         physics.integration_parameters.dt = dt_s;
-        // rapier's defaults (4 substeps at 60 Hz) resolve contacts at 240 Hz; at 1 kHz a single substep is finer.
+        // rapier's defaults (4 substeps at 60 Hz) resolve contacts at 240 Hz; at 500 Hz or 1 kHz a single substep is finer.
         physics.integration_parameters.num_solver_iterations =
             ((240.0 * dt_s).ceil() as usize).max(1);
         // Touchdown figures need each contact point's own subshape, distance and impulse every step: no merging of

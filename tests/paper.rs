@@ -102,7 +102,7 @@ fn rapier_reports_the_contact_and_sees_the_decks_kinematic_velocity() {
             run.controller
         );
         // rapier's velocity of the kinematic body is the pose change over one step: it matches the analytic
-        // velocity to O(a·dt) with deck accelerations below 1 m/s² and dt = 1 ms
+        // velocity to a·dt/2 with deck accelerations below 1 m/s² and dt = 2 ms
         let d = (td.deck_velocity_rapier_mps - td.deck_velocity_analytic_mps).length();
         assert!(d < 1e-3, "{}: {d} m/s", run.controller);
         assert!(
@@ -126,4 +126,37 @@ fn same_scenario_gives_identical_bytes() {
         output::summary_json(&metrics::summarize(&a, 1)),
         output::summary_json(summary)
     );
+}
+
+/// The paper preset steps rapier at 500 Hz. A step-size study: flown at 500 Hz, 1 kHz and 2 kHz (the controller at
+/// 500 Hz throughout), every controller lands with the same touchdown figures to a fraction of a millimetre and the
+/// same tracking errors to 1 %, so the figures are those of the continuous model, not of the step.
+#[test]
+fn physics_rate_is_converged() {
+    let base = Scenario::paper();
+    assert_eq!(base.simulation.physics_rate_hz, 500.0);
+    for &kind in &[ControllerKind::SmcDob, ControllerKind::Smc] {
+        let at = |hz: f64| {
+            let mut s = base.clone();
+            s.simulation.physics_rate_hz = hz;
+            let run = sim::run(&s, kind).unwrap();
+            metrics::summarize(&run, s.simulation.seed)
+        };
+        let reference = at(2000.0);
+        let r_td = reference.touchdown.as_ref().unwrap();
+        for hz in [500.0, 1000.0] {
+            let s = at(hz);
+            assert_eq!(s.outcome, reference.outcome, "{kind} at {hz} Hz");
+            let td = s.touchdown.as_ref().unwrap();
+            let d_pos_m = ((td.longitudinal_error_m - r_td.longitudinal_error_m).powi(2)
+                + (td.lateral_error_m - r_td.lateral_error_m).powi(2))
+            .sqrt();
+            assert!(d_pos_m < 5e-4, "{kind} at {hz} Hz: touchdown point {d_pos_m} m from 2 kHz");
+            let d_sink = (td.sink_rate_mps - r_td.sink_rate_mps).abs();
+            assert!(d_sink < 2e-3, "{kind} at {hz} Hz: sink rate {d_sink} m/s from 2 kHz");
+            let rel = (s.tracking.max_error_m - reference.tracking.max_error_m).abs()
+                / reference.tracking.max_error_m;
+            assert!(rel < 0.01, "{kind} at {hz} Hz: max tracking error {rel} relative to 2 kHz");
+        }
+    }
 }
