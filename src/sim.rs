@@ -413,7 +413,7 @@ impl Sim {
         let t = self.time_s();
         let uav = self.world.uav();
 
-        if self.step % self.steps_per_control == 0 && self.step > 0 {
+        if self.step.is_multiple_of(self.steps_per_control) && self.step > 0 {
             let applied_mean = if self.applied_count > 0 {
                 self.applied_sum_n / self.applied_count as f64
             } else {
@@ -424,6 +424,8 @@ impl Sim {
             self.last_ref = self.reference.at(t);
             if self.mode == Mode::Approach {
                 let err = (uav.position_m - self.last_ref.jet.p).length();
+                // written so that a NaN error counts as diverged
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
                 if !(err <= self.scenario.simulation.divergence_error_m) {
                     let msg = format!(
                         "tracking error {err:.1} m exceeds simulation.divergence_error_m = {} m at t = {t:.3} s",
@@ -545,10 +547,10 @@ impl Sim {
             Mode::Touchdown => {
                 let on = contacts.gear_on_deck || contacts.gear_off_deck;
                 if on && !self.in_contact {
-                    if let Some(since) = self.airborne_since_s {
-                        if t - since >= BOUNCE_MIN_S {
-                            self.bounces += 1;
-                        }
+                    if let Some(since) = self.airborne_since_s
+                        && t - since >= BOUNCE_MIN_S
+                    {
+                        self.bounces += 1;
                     }
                     self.airborne_since_s = None;
                 } else if !on && self.in_contact {
@@ -559,7 +561,7 @@ impl Sim {
             _ => {}
         }
 
-        if self.step % self.steps_per_log == 0 {
+        if self.step.is_multiple_of(self.steps_per_log) {
             self.record(now);
         }
         if t >= self.stop_at_s - 1e-9 {
@@ -575,7 +577,7 @@ impl Sim {
             } else {
                 outcome
             };
-            if self.step % self.steps_per_log != 0 {
+            if !self.step.is_multiple_of(self.steps_per_log) {
                 self.record(now);
             }
             let reason = self.reason.take();

@@ -123,8 +123,10 @@ impl World {
         uav_params: &UavParams,
         uav: BodyState,
     ) -> World {
-        let mut physics = PhysicsWorld::default();
-        physics.gravity = DVec3::new(0.0, 0.0, -gravity_mps2);
+        let mut physics = PhysicsWorld {
+            gravity: DVec3::new(0.0, 0.0, -gravity_mps2),
+            ..PhysicsWorld::default()
+        };
         physics.integration_parameters.dt = dt_s;
         // rapier's defaults (4 substeps at 60 Hz) resolve contacts at 240 Hz; at 500 Hz or 1 kHz a single substep is finer.
         physics.integration_parameters.num_solver_iterations =

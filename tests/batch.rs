@@ -196,7 +196,7 @@ fn bad_batch_arguments_are_clear_errors() {
 fn ctrl_c_leaves_a_valid_partial_result_that_resume_completes() {
     let d = scratch("sigint");
     let out = d.join("c");
-    let mut child = Command::new(bin())
+    let child = Command::new(bin())
         .args([
             "batch",
             "--preset",

@@ -209,7 +209,7 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
                 let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
                 match &bar {
                     Some(b) => b.inc(1),
-                    None if opts.progress && (n % step == 0 || n == total) => {
+                    None if opts.progress && (n.is_multiple_of(step) || n == total) => {
                         eprintln!("{n}/{total} landings done")
                     }
                     None => {}
@@ -261,16 +261,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
             &format!("{} (scenario_toml)", path.display()),
         )
         .map_err(|e| BatchError::Invalid(e.to_string()))?;
-        if let Some((b, _)) = &base {
-            if (b.runs, b.seed, &b.controller, &b.scenario_toml)
+        if let Some((b, _)) = &base
+            && (b.runs, b.seed, &b.controller, &b.scenario_toml)
                 != (c.runs, c.seed, &c.controller, &c.scenario_toml)
-            {
-                return Err(BatchError::Invalid(format!(
-                    "{} belongs to another campaign than {} (runs, seed, controller or scenario differ)",
-                    path.display(),
-                    dirs[0].display()
-                )));
-            }
+        {
+            return Err(BatchError::Invalid(format!(
+                "{} belongs to another campaign than {} (runs, seed, controller or scenario differ)",
+                path.display(),
+                dirs[0].display()
+            )));
         }
         let csv = d.join("runs.csv");
         let text = std::fs::read_to_string(&csv)
