@@ -9,6 +9,34 @@ use shipland::sim;
 use std::path::PathBuf;
 use std::time::Instant;
 
+/// `println!` that ends the program quietly when stdout is closed (`shipland run | head -1`) instead of panicking on
+/// the broken pipe; any other write error is reported as an error.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        stdout_result(writeln!(std::io::stdout(), $($arg)*));
+    }};
+}
+
+/// `print!` with the same handling of a closed stdout as [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        stdout_result(write!(std::io::stdout(), $($arg)*));
+    }};
+}
+
+/// Ends the program on a failed write to stdout: quietly (exit 0) when the reader went away, else with exit 2.
+fn stdout_result(r: std::io::Result<()>) {
+    if let Err(e) = r {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("error: cannot write to standard output: {e}");
+        std::process::exit(2);
+    }
+}
+
 #[derive(Parser)]
 #[command(
     name = "shipland",
@@ -219,7 +247,7 @@ fn fly(s: &Scenario, kind: ControllerKind) -> Result<(sim::Run, Summary)> {
 
 fn print_summary(s: &Summary) {
     match &s.touchdown {
-        Some(t) => println!(
+        Some(t) => outln!(
             "{}: {} at t = {:.2} s, touchdown error {:.3} m (long {:+.3}, lat {:+.3}), sink rate {:.3} m/s, max tracking error {:.3} m",
             s.controller,
             s.outcome.name(),
@@ -230,7 +258,7 @@ fn print_summary(s: &Summary) {
             t.sink_rate_mps,
             s.tracking.max_error_m
         ),
-        None => println!(
+        None => outln!(
             "{}: {} (no touchdown), max tracking error {:.3} m",
             s.controller,
             s.outcome.name(),
@@ -238,7 +266,7 @@ fn print_summary(s: &Summary) {
         ),
     }
     if let Some(r) = &s.reason {
-        println!("  {r}");
+        outln!("  {r}");
     }
 }
 
@@ -272,7 +300,7 @@ fn real_main(cli: Cli) -> Result<()> {
             output::prepare_dir(&out)?;
             output::write_run(&out, &run.samples, &summary)?;
             print_summary(&summary);
-            println!("wrote {}/trajectory.csv and summary.json", out.display());
+            outln!("wrote {}/trajectory.csv and summary.json", out.display());
         }
         Command::Compare { scenario, out } => {
             let s = scenario.load()?;
@@ -293,7 +321,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 }
                 output::write_atomic(&dir.join("compare.md"), table.as_bytes())?;
             }
-            print!("{table}");
+            out!("{table}");
         }
         Command::Bench {
             scenario,
@@ -371,7 +399,7 @@ fn real_main(cli: Cli) -> Result<()> {
             if let Some(obj) = report.as_object_mut() {
                 obj.extend(campaign);
             }
-            println!("{}", serde_json::to_string_pretty(&report)?);
+            outln!("{}", serde_json::to_string_pretty(&report)?);
             if let Some(path) = json {
                 output::write_atomic(&path, format!("{report:#}\n").as_bytes())
                     .with_context(|| format!("writing {}", path.display()))?;
@@ -431,7 +459,7 @@ fn real_main(cli: Cli) -> Result<()> {
             })?;
             let wall = t0.elapsed().as_secs_f64();
             match &result.aggregate {
-                Some(a) => println!(
+                Some(a) => outln!(
                     "{} landings ({}) in {wall:.1} s on {threads} threads: {:.1} % landed (95 % CI {:.1}–{:.1} %), touchdown error p95 {} m; wrote {}",
                     a.runs,
                     kind.name(),
@@ -455,7 +483,7 @@ fn real_main(cli: Cli) -> Result<()> {
         }
         Command::BatchMerge { dirs, out } => {
             let a = shipland::batch::campaign::merge(&dirs, &out)?;
-            println!(
+            outln!(
                 "merged {} runs from {} shards into {}: {:.1} % landed",
                 a.runs,
                 dirs.len(),
@@ -478,7 +506,7 @@ fn real_main(cli: Cli) -> Result<()> {
             output::prepare_dir(&run_out)?;
             output::write_run(&run_out, &sim_run.samples, &summary)?;
             print_summary(&summary);
-            println!(
+            outln!(
                 "run {run} (seed {seed}) replayed into {}",
                 run_out.display()
             );
@@ -498,7 +526,7 @@ fn real_main(cli: Cli) -> Result<()> {
             }
             for u in &report.uub {
                 let a = u.windows.iter().find(|w| w.name == "approach");
-                println!(
+                outln!(
                     "UUB {}: {} (approach: max |s| {:.4} m/s, bound {:.4} m/s; with the estimation error alone {:.4} m/s)",
                     u.controller,
                     if u.holds { "holds" } else { "does not hold" },
@@ -507,7 +535,7 @@ fn real_main(cli: Cli) -> Result<()> {
                     a.map_or(0.0, |w| w.estimation.bound_mps)
                 );
             }
-            println!(
+            outln!(
                 "wrote {} files to {}: report.md, report.html and {} figures",
                 report.files.len(),
                 out.display(),
@@ -544,27 +572,27 @@ fn real_main(cli: Cli) -> Result<()> {
             let t0 = Instant::now();
             let run = sim::run(&s, kind)?;
             let report = shipland::render::render_to_dir(&s, &run, &req, &out)?;
-            println!("adapter: {}", report.adapter);
+            outln!("adapter: {}", report.adapter);
             for (label, (n, wall)) in ["4x MSAA (scene.png)", "no MSAA (video)"]
                 .iter()
                 .zip(report.bench.iter().flatten())
             {
-                println!(
+                outln!(
                     "{n} frames {width}x{height}, {label}, in {wall:.3} s: {:.1} frames/s, {:.2} ms a frame (render + readback)",
                     *n as f64 / wall,
                     wall * 1e3 / *n as f64
                 );
             }
             if let (Some((n, wall)), Some(len)) = (report.video_frames, report.video_s) {
-                println!(
+                outln!(
                     "video: {n} frames ({len:.2} s at {fps} fps) drawn in {wall:.2} s, {:.2}x real time",
                     len / wall
                 );
             }
             for f in &report.files {
-                println!("wrote {}", f.display());
+                outln!("wrote {}", f.display());
             }
-            println!("total {:.2} s", t0.elapsed().as_secs_f64());
+            outln!("total {:.2} s", t0.elapsed().as_secs_f64());
         }
         Command::Preset { name } => {
             if !PRESET_NAMES.contains(&name.as_str()) {
@@ -573,16 +601,16 @@ fn real_main(cli: Cli) -> Result<()> {
                     PRESET_NAMES.join(", ")
                 );
             }
-            print!(
+            out!(
                 "{}",
                 shipland::scenario::preset_toml(&name).unwrap_or(shipland::scenario::PAPER_TOML)
             );
         }
         Command::EnvPlots { out } => {
             for line in shipland::envplot::write_all(&out)? {
-                println!("{line}");
+                outln!("{line}");
             }
-            println!("wrote the environment figures to {}", out.display());
+            outln!("wrote the environment figures to {}", out.display());
         }
     }
     Ok(())

@@ -127,3 +127,25 @@ fn run_writes_trajectory_and_summary() {
     assert_eq!(names.len(), 2, "{names:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// Regression: `shipland preset paper | head -1` panicked on the broken pipe. With the reader gone before it writes,
+/// the program ends quietly with status 0.
+#[test]
+fn closed_stdout_ends_quietly() {
+    for args in [
+        &["preset", "paper"][..],
+        &["compare", "--preset", "paper"][..],
+    ] {
+        let mut child = Command::new(bin())
+            .args(args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take()); // the only read end: every write now fails with EPIPE
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stderr}");
+    }
+}
