@@ -39,14 +39,6 @@ pub enum PlotError {
     /// Writing or renaming the file failed.
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// Renaming the finished file failed.
-    #[error("renaming {path}: {source}")]
-    Io {
-        /// The figure.
-        path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
 }
 
 fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
@@ -56,28 +48,25 @@ fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
     }
 }
 
-/// Draws into a temporary PNG beside `path` and renames it into place.
+/// Draws into an RGB buffer, encodes it as PNG and writes it to `path` atomically (a temporary name, then a rename).
 fn atomic_png(
     path: &Path,
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), PlotError>,
 ) -> Result<(), PlotError> {
     register_font();
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp.png"));
+    let (w, h) = size;
+    let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err(path))?;
         draw(&root)?;
         root.present().map_err(draw_err(path))?;
     }
-    std::fs::rename(&tmp, path).map_err(|source| PlotError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    let png = crate::report::plots::encode_png(&path.display().to_string(), w, h, &rgb)
+        .map_err(draw_err(path))?;
+    crate::output::write_atomic(path, &png)?;
+    Ok(())
 }
 
 const COLORS: [RGBColor; 3] = [

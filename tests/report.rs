@@ -26,7 +26,7 @@ fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
     let mut reader = dec
         .read_info()
         .unwrap_or_else(|e| panic!("{} is not a valid PNG: {e}", path.display()));
-    let mut buf = vec![0; reader.output_buffer_size()];
+    let mut buf = vec![0; reader.output_buffer_size().expect("a decodable image size")];
     let info = reader
         .next_frame(&mut buf)
         .unwrap_or_else(|e| panic!("{} is not a valid PNG: {e}", path.display()));

@@ -347,8 +347,8 @@ pub fn encode_png(what: &str, w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, Plo
         let mut enc = png::Encoder::new(&mut out, w, h);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
-        enc.set_compression(png::Compression::Best);
+        // the strongest DEFLATE level, with png's adaptive filter choice for it
+        enc.set_compression(png::Compression::High);
         let mut writer = enc.write_header().map_err(enc_err)?;
         writer.write_image_data(rgb).map_err(enc_err)?;
     }
@@ -623,7 +623,7 @@ mod tests {
         let mut reader = png::Decoder::new(std::io::Cursor::new(png))
             .read_info()
             .unwrap();
-        let mut buf = vec![0; reader.output_buffer_size()];
+        let mut buf = vec![0; reader.output_buffer_size().expect("a decodable image size")];
         let info = reader.next_frame(&mut buf).unwrap();
         assert_eq!((info.width, info.height), (640, 360));
         let px: Vec<&[u8]> = buf[..info.buffer_size()].chunks_exact(3).collect();
