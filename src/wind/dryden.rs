@@ -25,10 +25,9 @@
 //! so their stationary distribution does not depend on `V / L`: a change of airspeed or altitude changes the
 //! correlation time, never the variance.
 
-use super::Wind;
-use crate::rng::{Rng, STREAM_TURBULENCE};
+use super::turbulence::{FormingFilters, Turbulence};
+use crate::rng::Rng;
 use crate::scenario::{TurbulenceConfig, TurbulenceIntensity};
-use glam::DVec3;
 use std::f64::consts::PI;
 
 /// Feet to metres.
@@ -235,134 +234,34 @@ impl SecondOrderDryden {
     }
 }
 
-/// Where and how fast the vehicle flies through the air mass, as the turbulence filters need it.
+/// Dryden's forming filters: the first-order `u` lag and the second-order `v`, `w` processes, started in their
+/// stationary distribution.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct PathFrame {
-    /// Horizontal unit vector of the turbulence `u` axis.
-    pub along: DVec3,
+pub struct DrydenFilters {
+    u: f64,
+    v: SecondOrderDryden,
+    w: SecondOrderDryden,
 }
 
-impl PathFrame {
-    pub(crate) fn new() -> PathFrame {
-        PathFrame { along: DVec3::X }
+impl FormingFilters for DrydenFilters {
+    fn start(rng: &mut Rng) -> DrydenFilters {
+        let u = rng.normal();
+        let v = SecondOrderDryden::stationary(rng);
+        let w = SecondOrderDryden::stationary(rng);
+        DrydenFilters { u, v, w }
     }
-    /// Turns the axes to the horizontal air-relative velocity when it is above `min_mps`.
-    pub(crate) fn update(&mut self, air_velocity_mps: DVec3, min_mps: f64) {
-        let h = DVec3::new(air_velocity_mps.x, air_velocity_mps.y, 0.0);
-        let n = h.length();
-        if n >= min_mps && n > 0.0 {
-            self.along = h / n;
-        }
-    }
-    /// A gust given in turbulence axes (u, v, w) in the world frame.
-    pub(crate) fn to_world(self, uvw: [f64; 3]) -> DVec3 {
-        let left = DVec3::Z.cross(self.along);
-        self.along * uvw[0] + left * uvw[1] + DVec3::Z * uvw[2]
+    fn step(&mut self, x: [f64; 3], rng: &mut Rng) -> [f64; 3] {
+        step_first_order(&mut self.u, x[0], rng.normal());
+        let (a, b) = (rng.normal(), rng.normal());
+        self.v.step(x[1], a, b);
+        let (a, b) = (rng.normal(), rng.normal());
+        self.w.step(x[2], a, b);
+        [self.u, self.v.output(), self.w.output()]
     }
 }
 
 /// Dryden turbulence along the vehicle's path.
-#[derive(Debug, Clone, PartialEq)]
-pub struct DrydenTurbulence {
-    severity: Severity,
-    min_airspeed_mps: f64,
-    min_altitude_m: f64,
-    sea_level_m: f64,
-    rng: Rng,
-    u: f64,
-    v: SecondOrderDryden,
-    w: SecondOrderDryden,
-    frame: PathFrame,
-    scales: TurbulenceScales,
-    gust_mps: DVec3,
-    uvw_mps: [f64; 3],
-}
-
-impl DrydenTurbulence {
-    /// Turbulence of `severity` over a sea surface at world height `sea_level_m`, seeded by `seed` (its own stream),
-    /// started in its stationary distribution.
-    pub fn new(
-        severity: Severity,
-        min_airspeed_mps: f64,
-        min_altitude_m: f64,
-        sea_level_m: f64,
-        seed: u64,
-    ) -> DrydenTurbulence {
-        let mut rng = Rng::derive(seed, STREAM_TURBULENCE);
-        let u = rng.normal();
-        let v = SecondOrderDryden::stationary(&mut rng);
-        let w = SecondOrderDryden::stationary(&mut rng);
-        DrydenTurbulence {
-            severity,
-            min_airspeed_mps,
-            min_altitude_m,
-            sea_level_m,
-            rng,
-            u,
-            v,
-            w,
-            frame: PathFrame::new(),
-            scales: scales(min_altitude_m, severity),
-            gust_mps: DVec3::ZERO,
-            uvw_mps: [0.0; 3],
-        }
-    }
-
-    /// From a scenario's `[wind.turbulence]` section.
-    pub fn from_config(c: &TurbulenceConfig, sea_level_m: f64, seed: u64) -> DrydenTurbulence {
-        DrydenTurbulence::new(
-            Severity::from_config(c),
-            c.min_airspeed_mps,
-            c.min_altitude_m,
-            sea_level_m,
-            seed,
-        )
-    }
-
-    /// The last gust in turbulence axes (u, v, w).
-    pub fn uvw_mps(&self) -> [f64; 3] {
-        self.uvw_mps
-    }
-
-    /// The scales used at the last step.
-    pub fn scales(&self) -> TurbulenceScales {
-        self.scales
-    }
-
-    /// Advances the filters one step of `dt_s` for a vehicle at `position_m` moving through the air at
-    /// `air_velocity_mps`.
-    pub fn step(&mut self, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
-        let v = air_velocity_mps.length().max(self.min_airspeed_mps);
-        let h = (position_m.z - self.sea_level_m).max(self.min_altitude_m);
-        self.scales = scales(h, self.severity);
-        self.frame.update(air_velocity_mps, self.min_airspeed_mps);
-        let l = self.scales.length_m;
-        step_first_order(&mut self.u, v * dt_s / l[0], self.rng.normal());
-        let (a, b) = (self.rng.normal(), self.rng.normal());
-        self.v.step(v * dt_s / l[1], a, b);
-        let (a, b) = (self.rng.normal(), self.rng.normal());
-        self.w.step(v * dt_s / l[2], a, b);
-        let s = self.scales.sigma_mps;
-        self.uvw_mps = [
-            s[0] * self.u,
-            s[1] * self.v.output(),
-            s[2] * self.w.output(),
-        ];
-        self.gust_mps = self.frame.to_world(self.uvw_mps);
-    }
-}
-
-impl Wind for DrydenTurbulence {
-    fn velocity_mps(&self, _t_s: f64, _position_m: DVec3) -> DVec3 {
-        self.gust_mps
-    }
-    fn advance(&mut self, _t_s: f64, dt_s: f64, position_m: DVec3, airspeed_mps: f64) {
-        self.step(dt_s, position_m, self.frame.along * airspeed_mps);
-    }
-    fn advance_air(&mut self, _t_s: f64, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
-        self.step(dt_s, position_m, air_velocity_mps);
-    }
-}
+pub type DrydenTurbulence = Turbulence<DrydenFilters>;
 
 #[cfg(test)]
 mod tests {

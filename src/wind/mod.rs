@@ -7,11 +7,13 @@
 pub mod airwake;
 pub mod dryden;
 mod gust;
+pub mod turbulence;
 pub mod vonkarman;
 
 pub use airwake::ShipAirwake;
 pub use dryden::DrydenTurbulence;
 pub use gust::OneMinusCosineGust;
+pub use turbulence::{FormingFilters, Turbulence};
 pub use vonkarman::VonKarmanTurbulence;
 
 use crate::scenario::WindConfig;

@@ -17,11 +17,8 @@
 //! sampled spectrum matches the continuous one far below the Nyquist frequency and the variance is exact to
 //! `O(V dt / L)`. States are scaled so their stationary distribution does not depend on `V / L`.
 
-use super::Wind;
-use super::dryden::{PathFrame, Severity, TurbulenceScales, scales};
-use crate::rng::{Rng, STREAM_TURBULENCE};
-use crate::scenario::TurbulenceConfig;
-use glam::DVec3;
+use super::turbulence::{FormingFilters, Turbulence};
+use crate::rng::Rng;
 use std::f64::consts::PI;
 
 /// The von Kármán constant of the spectra's length scaling, `a = 1.339`.
@@ -265,101 +262,38 @@ impl RationalFilter {
     }
 }
 
-/// von Kármán turbulence along the vehicle's path.
+/// von Kármán's forming filters (u, v, w): they start at rest and are run for 20 correlation lengths so the record
+/// starts near stationarity.
 #[derive(Debug, Clone, PartialEq)]
-pub struct VonKarmanTurbulence {
-    severity: Severity,
-    min_airspeed_mps: f64,
-    min_altitude_m: f64,
-    sea_level_m: f64,
-    rng: Rng,
-    filters: [RationalFilter; 3],
-    frame: PathFrame,
-    scales: TurbulenceScales,
-    gust_mps: DVec3,
-    uvw_mps: [f64; 3],
-}
+pub struct VonKarmanFilters([RationalFilter; 3]);
 
-impl VonKarmanTurbulence {
-    /// Turbulence of `severity` over a sea surface at world height `sea_level_m`, seeded by `seed` (its own stream).
-    /// The filters start at rest and are run for 20 correlation lengths at the floor altitude so the record starts
-    /// near stationarity.
-    pub fn new(
-        severity: Severity,
-        min_airspeed_mps: f64,
-        min_altitude_m: f64,
-        sea_level_m: f64,
-        seed: u64,
-    ) -> VonKarmanTurbulence {
-        let rng = Rng::derive(seed, STREAM_TURBULENCE);
-        let mut t = VonKarmanTurbulence {
-            severity,
-            min_airspeed_mps,
-            min_altitude_m,
-            sea_level_m,
-            rng,
-            filters: [
-                RationalFilter::von_karman_u(),
-                RationalFilter::von_karman_vw(),
-                RationalFilter::von_karman_vw(),
-            ],
-            frame: PathFrame::new(),
-            scales: scales(min_altitude_m, severity),
-            gust_mps: DVec3::ZERO,
-            uvw_mps: [0.0; 3],
-        };
+impl FormingFilters for VonKarmanFilters {
+    fn start(rng: &mut Rng) -> VonKarmanFilters {
+        let mut f = [
+            RationalFilter::von_karman_u(),
+            RationalFilter::von_karman_vw(),
+            RationalFilter::von_karman_vw(),
+        ];
         // warm-up in normalised time: 400 steps of 0.05 correlation lengths
         for _ in 0..400 {
-            for f in t.filters.iter_mut() {
-                f.step(0.05, t.rng.normal());
+            for fi in f.iter_mut() {
+                fi.step(0.05, rng.normal());
             }
         }
-        t
+        VonKarmanFilters(f)
     }
-
-    /// From a scenario's `[wind.turbulence]` section.
-    pub fn from_config(c: &TurbulenceConfig, sea_level_m: f64, seed: u64) -> VonKarmanTurbulence {
-        VonKarmanTurbulence::new(
-            Severity::from_config(c),
-            c.min_airspeed_mps,
-            c.min_altitude_m,
-            sea_level_m,
-            seed,
-        )
-    }
-
-    /// The last gust in turbulence axes (u, v, w).
-    pub fn uvw_mps(&self) -> [f64; 3] {
-        self.uvw_mps
-    }
-
-    /// Advances the filters one step of `dt_s` for a vehicle at `position_m` moving through the air at
-    /// `air_velocity_mps`.
-    pub fn step(&mut self, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
-        let v = air_velocity_mps.length().max(self.min_airspeed_mps);
-        let h = (position_m.z - self.sea_level_m).max(self.min_altitude_m);
-        self.scales = scales(h, self.severity);
-        self.frame.update(air_velocity_mps, self.min_airspeed_mps);
+    fn step(&mut self, x: [f64; 3], rng: &mut Rng) -> [f64; 3] {
+        let mut out = [0.0; 3];
         for i in 0..3 {
-            let n = self.rng.normal();
-            self.filters[i].step(v * dt_s / self.scales.length_m[i], n);
-            self.uvw_mps[i] = self.scales.sigma_mps[i] * self.filters[i].output();
+            self.0[i].step(x[i], rng.normal());
+            out[i] = self.0[i].output();
         }
-        self.gust_mps = self.frame.to_world(self.uvw_mps);
+        out
     }
 }
 
-impl Wind for VonKarmanTurbulence {
-    fn velocity_mps(&self, _t_s: f64, _position_m: DVec3) -> DVec3 {
-        self.gust_mps
-    }
-    fn advance(&mut self, _t_s: f64, dt_s: f64, position_m: DVec3, airspeed_mps: f64) {
-        self.step(dt_s, position_m, self.frame.along * airspeed_mps);
-    }
-    fn advance_air(&mut self, _t_s: f64, dt_s: f64, position_m: DVec3, air_velocity_mps: DVec3) {
-        self.step(dt_s, position_m, air_velocity_mps);
-    }
-}
+/// von Kármán turbulence along the vehicle's path.
+pub type VonKarmanTurbulence = Turbulence<VonKarmanFilters>;
 
 #[cfg(test)]
 mod tests {
