@@ -10,8 +10,10 @@ use shipland::scenario::{
 use shipland::sea::{self, WaveSpectrum};
 use shipland::ship::ShipMotion;
 use shipland::sim::{self, Outcome};
+use shipland::wind::dryden::DrydenFilters;
 use shipland::wind::dryden::{FT_M, KT_MPS, Severity};
-use shipland::wind::{DrydenTurbulence, ShipAirwake, VonKarmanTurbulence, Wind};
+use shipland::wind::vonkarman::VonKarmanFilters;
+use shipland::wind::{DrydenTurbulence, FormingFilters, ShipAirwake, Turbulence, Wind};
 use std::f64::consts::PI;
 
 /// Record length of the turbulence checks: 2^20 samples at 20 Hz (52 429 s, over 10 000 correlation times of u).
@@ -114,14 +116,18 @@ fn turbulence_scales_follow_mil_f_8785c() {
     assert!((hi.sigma_mps[2] - 10.1 * 0.3048).abs() < 1e-9);
 }
 
-#[test]
-fn dryden_stream_has_variance_sigma_squared_and_the_dryden_psd() {
-    let mut t = DrydenTurbulence::new(
+/// A record of moderate turbulence of the model with filters `F` along the glide (airspeed V at H_M), checked for
+/// variance σ² and zero mean on each axis against the MIL-F-8785C intensities.
+fn moderate_record_with_variance_sigma_squared<F: FormingFilters>(
+    name: &str,
+    seed: u64,
+) -> [Vec<f64>; 3] {
+    let mut t = Turbulence::<F>::new(
         Severity::Named(TurbulenceIntensity::Moderate),
         1.0,
         3.048,
         0.0,
-        11,
+        seed,
     );
     let p = DVec3::new(0.0, 0.0, H_M);
     let air = DVec3::new(V, 0.0, 0.0);
@@ -129,16 +135,23 @@ fn dryden_stream_has_variance_sigma_squared_and_the_dryden_psd() {
         t.step(DT, p, air);
         t.uvw_mps()
     });
-    let (lu, lw, su, sw) = standard_scales(H_M, 30.0);
+    let (_, _, su, sw) = standard_scales(H_M, 30.0);
     let sig = [su, su, sw];
     for i in 0..3 {
         let (m, var) = mean_variance(&x[i]);
         let rel = var / (sig[i] * sig[i]) - 1.0;
-        println!("dryden {i}: variance / σ² − 1 = {rel:+.4}, mean {m:+.4}");
+        println!("{name} {i}: variance / σ² − 1 = {rel:+.4}, mean {m:+.4}");
         // standard error of the variance of an exponentially correlated record: √(2 T_c / T) ≈ 1.1 % for u
-        assert!(rel.abs() < 0.04, "component {i}: {rel}");
-        assert!(m.abs() < 0.05 * sig[i], "mean {m}");
+        assert!(rel.abs() < 0.04, "{name} component {i}: {rel}");
+        assert!(m.abs() < 0.05 * sig[i], "{name} mean {m}");
     }
+    x
+}
+
+#[test]
+fn dryden_stream_has_variance_sigma_squared_and_the_dryden_psd() {
+    let x = moderate_record_with_variance_sigma_squared::<DrydenFilters>("dryden", 11);
+    let (lu, lw, su, sw) = standard_scales(H_M, 30.0);
     let (wu, g) = worst_psd_ratio(&x[0], |w| dryden_u(w, su, lu));
     let (wv, _) = worst_psd_ratio(&x[1], |w| dryden_vw(w, su, lu));
     let (ww, _) = worst_psd_ratio(&x[2], |w| dryden_vw(w, sw, lw));
@@ -157,27 +170,8 @@ fn dryden_stream_has_variance_sigma_squared_and_the_dryden_psd() {
 
 #[test]
 fn von_karman_stream_has_variance_sigma_squared_and_the_von_karman_psd() {
-    let mut t = VonKarmanTurbulence::new(
-        Severity::Named(TurbulenceIntensity::Moderate),
-        1.0,
-        3.048,
-        0.0,
-        12,
-    );
-    let p = DVec3::new(0.0, 0.0, H_M);
-    let air = DVec3::new(V, 0.0, 0.0);
-    let x = record(|| {
-        t.step(DT, p, air);
-        t.uvw_mps()
-    });
+    let x = moderate_record_with_variance_sigma_squared::<VonKarmanFilters>("von Kármán", 12);
     let (lu, lw, su, sw) = standard_scales(H_M, 30.0);
-    let sig = [su, su, sw];
-    for i in 0..3 {
-        let (_, var) = mean_variance(&x[i]);
-        let rel = var / (sig[i] * sig[i]) - 1.0;
-        println!("von Kármán {i}: variance / σ² − 1 = {rel:+.4}");
-        assert!(rel.abs() < 0.04, "component {i}: {rel}");
-    }
     // Two checks. (1) The stream has the spectrum of the MIL-HDBK-1797 filters, |H(jω)|² written out from the
     // handbook's coefficients (gain-corrected by 1/0.9687 and 1/0.9623 for variance σ²): within 6 % over
     // [0.1, 10] rad/s (4 standard errors of a 16-bin group). (2) Those filters lie within 7 % of the von Kármán
