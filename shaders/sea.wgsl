@@ -68,10 +68,12 @@ fn fs_main(in: SeaOut) -> @location(0) vec4<f32> {
     var c = mix(view.sea_deep.rgb, view.sea_light.rgb, 0.5 + 0.25 * swell);
     c = mix(c, view.sky_horizon.rgb, fresnel * 0.6);
 
-    // the metric grid: minor lines every `fog.w` metres, major lines every five
-    let minor = grid_line(p, view.fog.w, 1.0);
-    let major = grid_line(p, view.fog.w * 5.0, 1.6);
-    c = mix(c, vec3<f32>(0.62, 0.72, 0.80), minor * 0.2);
-    c = mix(c, vec3<f32>(0.80, 0.86, 0.92), major * 0.42);
+    // the metric grid: minor lines every `fog.w` metres, major lines every five (none where `fog.w` is 0)
+    if (view.fog.w > 0.0) {
+        let minor = grid_line(p, view.fog.w, 1.0);
+        let major = grid_line(p, view.fog.w * 5.0, 1.6);
+        c = mix(c, vec3<f32>(0.62, 0.72, 0.80), minor * 0.2);
+        c = mix(c, vec3<f32>(0.80, 0.86, 0.92), major * 0.42);
+    }
     return vec4<f32>(apply_fog(c, dist), 1.0);
 }

@@ -190,6 +190,30 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Open the desktop app: the landing in 3D with time controls, cameras, scenario editing and plots.
+    #[cfg(feature = "app")]
+    View {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Controller (default: the scenario's).
+        #[arg(long, value_parser = parse_controller)]
+        controller: Option<ControllerKind>,
+        /// Overlay a second controller's run on the plots.
+        #[arg(long, value_parser = parse_controller)]
+        compare: Option<ControllerKind>,
+        /// Where F12 writes the screenshot (PNG); with --exit-after-frames it is written before exiting.
+        #[arg(long)]
+        screenshot: Option<PathBuf>,
+        /// Exit after N frames drawn with the first run shown (taking the --screenshot first): for tests under Xvfb.
+        #[arg(long)]
+        exit_after_frames: Option<u64>,
+        /// Window width (logical pixels).
+        #[arg(long, default_value_t = 1600)]
+        width: u32,
+        /// Window height (logical pixels).
+        #[arg(long, default_value_t = 900)]
+        height: u32,
+    },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
         /// The preset's name.
@@ -565,6 +589,39 @@ fn real_main(cli: Cli) -> Result<()> {
                 println!("wrote {}", f.display());
             }
             println!("total {:.2} s", t0.elapsed().as_secs_f64());
+        }
+        #[cfg(feature = "app")]
+        Command::View {
+            scenario,
+            controller,
+            compare,
+            screenshot,
+            exit_after_frames,
+            width,
+            height,
+        } => {
+            let mut s = scenario.load()?;
+            if let Some(kind) = controller {
+                s.controller.kind = kind;
+            }
+            let report = shipland::app::run_viewer(shipland::app::ViewOptions {
+                scenario: s,
+                compare,
+                screenshot,
+                exit_after_frames,
+                size: (width, height),
+            })?;
+            if exit_after_frames.is_some() {
+                println!(
+                    "{} frames with the run shown on {}, {:.1} ms a frame",
+                    report.frames,
+                    report.adapter,
+                    report.mean_frame_s * 1e3
+                );
+            }
+            for f in &report.files {
+                println!("wrote {}", f.display());
+            }
         }
         Command::Preset { name } => {
             if !PRESET_NAMES.contains(&name.as_str()) {

@@ -25,7 +25,7 @@ pub mod text;
 pub use camera::{Camera, CameraKind};
 pub use capture::{Capture, VideoFormat, VideoWriter};
 pub use gpu::Gpu;
-pub use renderer::{DrawOptions, Renderer};
+pub use renderer::{DrawOptions, Layers, Renderer};
 pub use scene::{Scene, SceneSnapshot};
 
 use crate::output::{self, OutputError};

@@ -47,16 +47,58 @@ pub struct DrawOptions {
     pub inset: bool,
     /// Title, legend, axis and marker labels.
     pub labels: bool,
+    /// A camera placed by the caller (the desktop app's orbit camera) instead of `camera`'s. A camera with a
+    /// display scale other than one is drawn as the overview is (markers of a fixed size, axes, drop lines).
+    pub camera_override: Option<Camera>,
+    /// What is drawn.
+    pub layers: Layers,
 }
 
 impl DrawOptions {
-    /// The default picture of a camera: labels on, the deck inset with the overview.
+    /// The default picture of a camera: labels on, the deck inset with the overview, every layer.
     pub fn new(camera: CameraKind) -> DrawOptions {
         DrawOptions {
             camera,
             inset: camera == CameraKind::Overview,
             labels: true,
+            camera_override: None,
+            layers: Layers::ALL,
         }
+    }
+}
+
+/// The parts of the picture that can be hidden (labels are [`DrawOptions::labels`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Layers {
+    /// The nominal (reference) path and its ITP segment.
+    pub nominal: bool,
+    /// The actual path flown so far.
+    pub actual: bool,
+    /// The glide slope's translucent curtain.
+    pub glide_slope: bool,
+    /// Gust markers and arrows.
+    pub gusts: bool,
+    /// The ship.
+    pub ship: bool,
+    /// The metric grid on the sea.
+    pub sea_grid: bool,
+}
+
+impl Layers {
+    /// Everything drawn (the headless pictures).
+    pub const ALL: Layers = Layers {
+        nominal: true,
+        actual: true,
+        glide_slope: true,
+        gusts: true,
+        ship: true,
+        sea_grid: true,
+    };
+}
+
+impl Default for Layers {
+    fn default() -> Self {
+        Layers::ALL
     }
 }
 
@@ -606,11 +648,13 @@ impl Renderer {
 
         // viewports: the main picture, and the deck inset in the top right corner
         let mut views: Vec<(Camera, [f32; 4], bool)> = Vec::with_capacity(2);
-        let main_cam = Camera::of(opts.camera, scene, snap, w / h);
+        let main_cam = opts
+            .camera_override
+            .unwrap_or_else(|| Camera::of(opts.camera, scene, snap, w / h));
         views.push((
             main_cam,
             [0.0, 0.0, w, h],
-            opts.camera == CameraKind::Overview,
+            main_cam.exaggeration != Vec3::ONE,
         ));
         if opts.inset && opts.camera == CameraKind::Overview {
             let iw = (w * 0.30).round();
@@ -629,10 +673,14 @@ impl Renderer {
         for (vi, (cam, rect, overview)) in views.iter().enumerate() {
             let vh = rect[3];
             let t0 = self.tris.verts.len() as u32;
-            build_ship(&mut self.tris, scene, snap, cam.unscale());
-            build_view_meshes(&mut self.tris, scene, snap, cam, vh, *overview);
+            if opts.layers.ship {
+                build_ship(&mut self.tris, scene, snap, cam.unscale());
+            }
+            build_view_meshes(&mut self.tris, scene, snap, cam, vh, *overview, &opts.layers);
             let t1 = self.tris.verts.len() as u32;
-            build_glide_curtain(&mut self.tris, scene, &mut self.scratch);
+            if opts.layers.glide_slope {
+                build_glide_curtain(&mut self.tris, scene, &mut self.scratch);
+            }
             let t2 = self.tris.verts.len() as u32;
             let l0 = self.lines.segs.len() as u32;
             build_lines(
@@ -642,6 +690,7 @@ impl Renderer {
                 cam,
                 vh,
                 *overview,
+                &opts.layers,
                 &mut self.scratch,
             );
             let l1 = self.lines.segs.len() as u32;
@@ -652,6 +701,9 @@ impl Renderer {
                 lines: l0..l1,
             });
             uniforms[vi] = view_uniform(cam, scene, snap, *rect, px_scale);
+            if !opts.layers.sea_grid {
+                uniforms[vi].fog[3] = 0.0;
+            }
         }
         if opts.labels {
             self.build_overlay(scene, snap, &views, size, opts);
@@ -819,7 +871,7 @@ impl Renderer {
             Vec2::new(16.0, -44.0),
         );
         for g in &scene.gusts {
-            if g.onset_s <= scene.end_s {
+            if opts.layers.gusts && g.onset_s <= scene.end_s {
                 let text = format!(
                     "{} (t = {:.0} s, {:.1} m/s)",
                     g.name,
@@ -840,11 +892,14 @@ impl Renderer {
             }
         }
         if overview {
-            if let Some(p) = point_at_time(scene, scene.glide_end_s * 0.72) {
+            if let Some(p) = point_at_time(scene, scene.glide_end_s * 0.72)
+                .filter(|_| opts.layers.glide_slope)
+            {
                 label(&mut o, p, "Glide slope", Vec2::new(-40.0, 40.0));
             }
             if let Some(p) =
                 point_at_time(scene, (scene.glide_end_s + scene.nominal_touchdown_s) / 2.0)
+                    .filter(|_| opts.layers.nominal)
             {
                 label(&mut o, p, "ITP", Vec2::new(-20.0, -48.0));
             }
@@ -1302,6 +1357,7 @@ fn build_view_meshes(
     cam: &Camera,
     vh: f32,
     overview: bool,
+    layers: &Layers,
 ) {
     let span = 2.0
         * (scene
@@ -1328,7 +1384,7 @@ fn build_view_meshes(
     t.sphere(scene.start_m, start_r, palette::START.linear());
     t.unscale_from(from, scene.start_m, inv);
     for g in &scene.gusts {
-        if g.onset_s > snap.t_s + 1e-9 {
+        if !layers.gusts || g.onset_s > snap.t_s + 1e-9 {
             continue;
         }
         let mpp = cam.metres_per_pixel(g.position_m, vh);
@@ -1386,6 +1442,7 @@ fn build_lines(
     cam: &Camera,
     vh: f32,
     overview: bool,
+    layers: &Layers,
     scratch: &mut Vec<Vec3>,
 ) {
     let k = vh / 1080.0;
@@ -1394,7 +1451,7 @@ fn build_lines(
     let stride = if overview { 5 } else { 1 };
     scratch.clear();
     for (i, p) in scene.nominal_m.iter().enumerate() {
-        if i % stride == 0 || i + 1 == scene.nominal_m.len() {
+        if layers.nominal && (i % stride == 0 || i + 1 == scene.nominal_m.len()) {
             scratch.push(*p);
         }
     }
@@ -1408,12 +1465,15 @@ fn build_lines(
     // ITP segment: the nominal path after the glide
     scratch.clear();
     for (i, p) in scene.nominal_m.iter().enumerate() {
-        if scene.phase[i] != 0 && (i % stride == 0 || scene.phase.get(i + 1).is_none()) {
+        if layers.nominal
+            && scene.phase[i] != 0
+            && (i % stride == 0 || scene.phase.get(i + 1).is_none())
+        {
             scratch.push(*p);
         }
     }
     if let Some(i) = scene.phase.iter().position(|&ph| ph != 0) {
-        if i > 0 {
+        if i > 0 && layers.nominal {
             scratch.insert(0, scene.nominal_m[i - 1]);
         }
     }
@@ -1427,12 +1487,15 @@ fn build_lines(
         }
     }
     scratch.push(snap.uav_position_m);
+    if !layers.actual {
+        scratch.clear();
+    }
     l.polyline(scratch, palette::ACTUAL.linear(), 3.6 * w_scale, 0.0, 1.0);
 
     // gust arrows and the drop lines of the markers to the sea
     let sea = scene.sea_level_m;
     for g in &scene.gusts {
-        if g.onset_s > snap.t_s + 1e-9 {
+        if !layers.gusts || g.onset_s > snap.t_s + 1e-9 {
             continue;
         }
         let mpp = cam.metres_per_pixel(g.position_m, vh);
