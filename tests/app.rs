@@ -1,0 +1,420 @@
+//! The desktop app: its re-run logic driven through the window-less state (a gust edit changes the plotted error;
+//! an invalid edit gives the command line's message and keeps the shown run), the worker thread (newest request
+//! wins, the UI never blocks), and the real window under Xvfb with lavapipe (the screenshot shows the 3D scene and
+//! the panels with their plots).
+
+#![cfg(feature = "app")]
+
+use shipland::app::state::{AppState, Jump, RerunError, RunRequest, compute};
+use shipland::app::worker::Worker;
+use shipland::scenario::{ControllerKind, Scenario};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+fn tmp_dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The paper scenario flown by `kind`, shown in a fresh state.
+fn shown_state(kind: ControllerKind) -> AppState {
+    let mut state = AppState::new(Scenario::paper());
+    state.draft.controller.kind = kind;
+    state.rerun_blocking().expect("the paper scenario flies");
+    state
+}
+
+/// How far gust `i` moves the plotted error away from where it was at the onset: the largest change of any axis's
+/// plotted error in the gust's window (smc has a steady offset from the steady wind, which the gust's norm hides).
+fn gust_excess_m(v: &shipland::app::state::RunView, i: usize) -> f64 {
+    let (_, a, b) = &v.gust_windows_s[i];
+    v.plots
+        .error_m
+        .iter()
+        .map(|axis| {
+            let at_onset = axis.iter().find(|p| p.x >= *a).map_or(0.0, |p| p.y);
+            axis.iter()
+                .filter(|p| p.x >= *a && p.x <= *b)
+                .map(|p| (p.y - at_onset).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn doubling_gust_1_roughly_doubles_the_plotted_error_it_causes() {
+    // smc without the observer: the error a gust adds follows the gust's size
+    let mut state = shown_state(ControllerKind::Smc);
+    let before = state.shown.as_ref().unwrap();
+    let e1 = before.max_plotted_error_in_gust_m(0).unwrap();
+    let x1 = gust_excess_m(before, 0);
+    assert!(x1 > 0.05, "smc's error moves by {x1} m in Gust 1");
+    let first_id = state.shown_id();
+
+    // the edit the panel makes: Gust 1's peak vector, doubled
+    let p = state.draft.wind.gusts[0].peak_mps;
+    state.draft.wind.gusts[0].peak_mps = p.map(|v| 2.0 * v);
+    state.draft_changed();
+    assert!(state.dirty && state.draft_errors.is_empty());
+    state.rerun_blocking().expect("the doubled gust is valid");
+    assert!(
+        state.shown_id() > first_id,
+        "the new run replaced the shown one"
+    );
+    let after = state.shown.as_ref().unwrap();
+    assert_eq!(after.scenario.wind.gusts[0].peak_mps, p.map(|v| 2.0 * v));
+    let e1_new = after.max_plotted_error_in_gust_m(0).unwrap();
+    let x1_new = gust_excess_m(after, 0);
+    let ratio = x1_new / x1;
+    println!(
+        "smc in Gust 1: max error {e1:.4} -> {e1_new:.4} m, change from the onset {x1:.4} -> {x1_new:.4} m (x{ratio:.2})"
+    );
+    assert!(
+        e1_new > e1 + 0.05,
+        "the plotted error grew: {e1} -> {e1_new}"
+    );
+    assert!(
+        (1.6..=2.6).contains(&ratio),
+        "doubling Gust 1 scaled the error it causes by {ratio:.2} ({x1:.4} -> {x1_new:.4} m)"
+    );
+    // the plotted series is what the summary says (decimation keeps the peaks)
+    let summary_e1 = after.summary.tracking.gusts[0].max_error_m;
+    assert!(
+        (e1_new - summary_e1).abs() <= 0.02 * summary_e1 + 1e-3,
+        "plotted {e1_new} vs summary {summary_e1}"
+    );
+    assert!(after.plots.error_norm_m.len() <= shipland::app::state::MAX_PLOT_POINTS);
+}
+
+#[test]
+fn an_invalid_edit_shows_the_cli_message_and_keeps_the_shown_run() {
+    let mut state = shown_state(ControllerKind::SmcDob);
+    let id = state.shown_id();
+    let shown_before = state.shown.as_ref().unwrap().summary.clone();
+
+    state.draft.wind.gusts[0].rise_s = -1.0;
+    state.draft_changed();
+    let inline: Vec<String> = state
+        .errors_at("wind.gusts[0]")
+        .map(|e| e.to_string())
+        .collect();
+    assert_eq!(
+        inline,
+        vec!["`wind.gusts[0].rise_s` = -1: must be a finite number > 0 and <= 600".to_string()],
+        "the message shown beside Gust 1's fields"
+    );
+    assert_eq!(state.errors_at("wind.gusts[1]").count(), 0);
+    match state.rerun_blocking() {
+        Err(RerunError::Invalid(errors)) => assert_eq!(errors.len(), 1),
+        other => panic!("an invalid edit re-ran: {other:?}"),
+    }
+    assert_eq!(state.shown_id(), id, "the shown run is kept");
+    assert_eq!(state.shown.as_ref().unwrap().summary, shown_before);
+
+    // the same words as `shipland run --scenario` prints for that file
+    let dir = tmp_dir("app-invalid");
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, state.draft.to_toml_string()).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args(["run", "--scenario"])
+        .arg(&file)
+        .arg("--out")
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains(&inline[0]), "CLI said: {stderr}");
+
+    // fixing it re-runs
+    state.draft.wind.gusts[0].rise_s = 1.5;
+    state.draft_changed();
+    assert!(state.draft_errors.is_empty());
+    state.rerun_blocking().unwrap();
+    assert!(state.shown_id() > id);
+}
+
+#[test]
+fn time_controls_stay_within_the_run() {
+    let mut state = shown_state(ControllerKind::SmcDob);
+    let td = state
+        .shown
+        .as_ref()
+        .unwrap()
+        .run
+        .touchdown
+        .as_ref()
+        .unwrap()
+        .time_s;
+    // the first run is shown at the touchdown
+    assert!((state.playback.t_s - td).abs() < 1e-9);
+    state.jump(Jump::Gust(1));
+    assert_eq!(state.playback.t_s, 20.0);
+    state.step(3);
+    assert!(
+        (state.playback.t_s - 20.03).abs() < 1e-9,
+        "{}",
+        state.playback.t_s
+    );
+    state.step(-10_000);
+    assert_eq!(state.playback.t_s, 0.0);
+    state.set_speed(100.0);
+    assert_eq!(state.playback.speed, 10.0);
+    state.set_speed(0.0);
+    assert_eq!(state.playback.speed, 0.1);
+    state.set_speed(2.0);
+    state.toggle_play();
+    state.advance(0.5);
+    assert!((state.playback.t_s - 1.0).abs() < 1e-9);
+    state.advance(1e6);
+    assert_eq!(state.playback.t_s, state.end_s());
+    assert!(!state.playback.playing, "playback stops at the end");
+    state.set_time(f64::NAN);
+    assert_eq!(state.playback.t_s, 0.0);
+}
+
+#[test]
+fn the_worker_flies_the_newest_request_and_submitting_never_blocks() {
+    let wakes = Arc::new(AtomicUsize::new(0));
+    let w = wakes.clone();
+    let worker = Worker::spawn(move || {
+        w.fetch_add(1, Ordering::SeqCst);
+    });
+    let mut scenario = Scenario::paper();
+    let t0 = Instant::now();
+    for id in 1..=4u64 {
+        scenario.wind.gusts[0].peak_mps[1] = 3.0 * id as f64;
+        worker.submit(RunRequest {
+            id,
+            scenario: scenario.clone(),
+            compare: (id == 4).then_some(ControllerKind::Smc),
+        });
+    }
+    let submit_s = t0.elapsed().as_secs_f64();
+    assert!(submit_s < 0.05, "submitting 4 requests took {submit_s} s");
+    let mut answers = Vec::new();
+    while answers.last() != Some(&4) {
+        let resp = worker.recv_blocking().expect("the worker answers");
+        let (main, compare) = resp.result.expect("valid requests fly");
+        if resp.id == 4 {
+            assert_eq!(main.scenario.wind.gusts[0].peak_mps[1], 12.0);
+            assert_eq!(compare.expect("compare asked").kind, ControllerKind::Smc);
+        }
+        answers.push(resp.id);
+    }
+    // at most the one already in flight, then the newest: requests 2 and 3 are skipped
+    assert!(answers.len() <= 2, "flew {answers:?}");
+    assert_eq!(wakes.load(Ordering::SeqCst), answers.len());
+
+    // an invalid request answers with the validation messages
+    let mut bad = Scenario::paper();
+    bad.controller.observer_gain = -1.0;
+    let resp = compute(&RunRequest {
+        id: 9,
+        scenario: bad,
+        compare: None,
+    });
+    match resp.result {
+        Err(RerunError::Invalid(e)) => assert!(e[0].path == "controller.observer_gain"),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Counts of a region of an RGB image.
+struct Region {
+    n: usize,
+    distinct: usize,
+    top_share: f64,
+    pixels: Vec<[u8; 3]>,
+}
+
+fn region(rgb: &[u8], w: u32, x: (u32, u32), y: (u32, u32)) -> Region {
+    let mut counts = std::collections::HashMap::new();
+    let mut pixels = Vec::new();
+    for yy in y.0..y.1 {
+        for xx in x.0..x.1 {
+            let i = ((yy * w + xx) * 3) as usize;
+            let p = [rgb[i], rgb[i + 1], rgb[i + 2]];
+            *counts.entry(p).or_insert(0usize) += 1;
+            pixels.push(p);
+        }
+    }
+    let n = pixels.len();
+    Region {
+        n,
+        distinct: counts.len(),
+        top_share: *counts.values().max().unwrap_or(&0) as f64 / n.max(1) as f64,
+        pixels,
+    }
+}
+
+impl Region {
+    fn share(&self, f: impl Fn(i32, i32, i32) -> bool) -> f64 {
+        self.pixels
+            .iter()
+            .filter(|p| f(p[0] as i32, p[1] as i32, p[2] as i32))
+            .count() as f64
+            / self.n as f64
+    }
+    fn count(&self, f: impl Fn(i32, i32, i32) -> bool) -> usize {
+        self.pixels
+            .iter()
+            .filter(|p| f(p[0] as i32, p[1] as i32, p[2] as i32))
+            .count()
+    }
+}
+
+fn xvfb_run() -> PathBuf {
+    for dir in ["/usr/bin", "/usr/local/bin", "/bin"] {
+        let p = Path::new(dir).join("xvfb-run");
+        if p.exists() {
+            return p;
+        }
+    }
+    panic!(
+        "xvfb-run is not installed: the desktop app's test opens a real window on a virtual X server. Install it \
+         with `apt-get install xvfb xauth libxcursor1 libxi6 libxkbcommon-x11-0` (and mesa-vulkan-drivers for \
+         the adapter), or run scripts/install-deps.sh"
+    );
+}
+
+#[test]
+fn the_window_under_xvfb_shows_the_scene_and_the_plots() {
+    let xvfb = xvfb_run();
+    let dir = tmp_dir("app-xvfb");
+    let png = dir.join("app.png");
+    let t0 = Instant::now();
+    let mut cmd = Command::new(xvfb);
+    cmd.args(["-a", "-s", "-screen 0 1600x900x24"])
+        .arg(env!("CARGO_BIN_EXE_shipland"))
+        .args(["view", "--preset", "paper", "--screenshot"])
+        .arg(&png)
+        .args(["--exit-after-frames", "120"]);
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", "/tmp");
+    }
+    let mut child = cmd.spawn().expect("xvfb-run starts");
+    let out = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if t0.elapsed() > Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("shipland view did not exit within 120 s");
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    };
+    let wall_s = t0.elapsed().as_secs_f64();
+    println!("shipland view, 120 frames under Xvfb: {wall_s:.1} s");
+    assert!(out.success(), "shipland view under xvfb-run failed: {out}");
+    assert!(
+        wall_s < 50.0,
+        "120 frames took {wall_s:.1} s: the acceptance check allows 50"
+    );
+
+    let img = image::open(&png)
+        .unwrap_or_else(|e| panic!("{}: {e}", png.display()))
+        .to_rgb8();
+    let (w, h) = img.dimensions();
+    assert_eq!((w, h), (1600, 900), "the screenshot is the window's size");
+    let rgb = img.into_raw();
+
+    // the side panel (left): dark theme with text
+    let panel = region(&rgb, w, (10, 280), (40, 860));
+    // the 3D view (middle, between the panels)
+    let scene = region(&rgb, w, (380, 1000), (80, 880));
+    // the plots (right)
+    let plots = region(&rgb, w, (1100, 1590), (30, 880));
+    for (name, r) in [("panel", &panel), ("scene", &scene), ("plots", &plots)] {
+        println!(
+            "{name}: {} distinct colours, most common {:.1} %",
+            r.distinct,
+            r.top_share * 100.0
+        );
+        assert!(r.distinct >= 200, "{name}: only {} colours", r.distinct);
+        assert!(
+            r.top_share < 0.9,
+            "{name}: {:.1} % one colour",
+            r.top_share * 100.0
+        );
+    }
+    let lum = |r: &Region| {
+        r.pixels
+            .iter()
+            .map(|p| (p[0] as f64 + p[1] as f64 + p[2] as f64) / 3.0)
+            .sum::<f64>()
+            / r.n as f64
+    };
+    assert!(lum(&panel) < 80.0, "the panel is dark: {}", lum(&panel));
+    assert!(
+        panel.count(|r, g, b| r.max(g).max(b) > 140) > 2000,
+        "the panel has text"
+    );
+
+    // the sky at the top of the view, the sea at its bottom left, the green actual path
+    let sky = region(&rgb, w, (380, 1000), (80, 250));
+    let sea = region(&rgb, w, (360, 720), (680, 880));
+    let sky_share = sky.share(|r, _g, b| b > r + 20 && r > 150);
+    let sea_share = sea.share(|r, _g, b| b > r + 20 && r < 150 && b > 100);
+    println!("sky {sky_share:.2}, sea {sea_share:.2}");
+    assert!(
+        sky_share > 0.4,
+        "sky covers {sky_share:.2} of the top of the view"
+    );
+    assert!(
+        sea_share > 0.4,
+        "sea covers {sea_share:.2} of the bottom of the view"
+    );
+    let green = scene.count(|r, g, b| g > 120 && g > r + 50 && g > b + 30);
+    assert!(green > 300, "the actual path: {green} green pixels");
+
+    // the plots' coloured lines and the white error norm
+    let coloured =
+        plots.count(|r, g, b| r.max(g).max(b) > 150 && r.max(g).max(b) - r.min(g).min(b) > 60);
+    let white = plots.count(|r, g, b| r.min(g).min(b) > 200);
+    println!("plots: {coloured} coloured, {white} white pixels");
+    assert!(coloured > 2000, "plot lines: {coloured} coloured pixels");
+    assert!(white > 1000, "plot lines: {white} white pixels");
+    assert!(lum(&plots) < 80.0, "plot backgrounds are dark");
+}
+
+#[test]
+fn view_without_a_display_says_how_to_run_it() {
+    let out = Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args(["view", "--preset", "paper", "--exit-after-frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("cannot open a window") && stderr.contains("xvfb-run"),
+        "{stderr}"
+    );
+    // a bad scenario file gives `shipland run`'s message, before any window
+    let dir = tmp_dir("app-bad-file");
+    let file = dir.join("nope.toml");
+    let view = Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args(["view", "--scenario"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args(["run", "--scenario"])
+        .arg(&file)
+        .args(["--out"])
+        .arg(dir.join("out"))
+        .output()
+        .unwrap();
+    assert!(!view.status.success());
+    assert_eq!(
+        String::from_utf8_lossy(&view.stderr),
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
