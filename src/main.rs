@@ -213,6 +213,9 @@ enum Command {
         /// Window height (logical pixels).
         #[arg(long, default_value_t = 900)]
         height: u32,
+        /// Resize, minimise and restore the window while drawing (a test of the surface's reconfiguration).
+        #[arg(long, hide = true)]
+        resize_cycle: bool,
     },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
@@ -599,6 +602,7 @@ fn real_main(cli: Cli) -> Result<()> {
             exit_after_frames,
             width,
             height,
+            resize_cycle,
         } => {
             let mut s = scenario.load()?;
             if let Some(kind) = controller {
@@ -610,6 +614,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 screenshot,
                 exit_after_frames,
                 size: (width, height),
+                resize_cycle,
             })?;
             if exit_after_frames.is_some() {
                 println!(
@@ -618,6 +623,12 @@ fn real_main(cli: Cli) -> Result<()> {
                     report.adapter,
                     report.mean_frame_s * 1e3
                 );
+                let sizes: Vec<String> = report
+                    .surface_sizes
+                    .iter()
+                    .map(|(w, h)| format!("{w}x{h}"))
+                    .collect();
+                println!("surface sizes: {}", sizes.join(", "));
             }
             for f in &report.files {
                 println!("wrote {}", f.display());

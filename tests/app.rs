@@ -283,35 +283,73 @@ fn xvfb_run() -> PathBuf {
     );
 }
 
-#[test]
-fn the_window_under_xvfb_shows_the_scene_and_the_plots() {
+/// Runs `shipland view --preset paper --screenshot PNG --exit-after-frames 120 EXTRA` under xvfb-run on a
+/// 1600x900 screen; returns its stdout and wall time, and fails the test if it fails or hangs.
+fn view_under_xvfb(png: &Path, extra: &[&str]) -> (String, f64) {
     let xvfb = xvfb_run();
-    let dir = tmp_dir("app-xvfb");
-    let png = dir.join("app.png");
     let t0 = Instant::now();
     let mut cmd = Command::new(xvfb);
     cmd.args(["-a", "-s", "-screen 0 1600x900x24"])
         .arg(env!("CARGO_BIN_EXE_shipland"))
         .args(["view", "--preset", "paper", "--screenshot"])
-        .arg(&png)
-        .args(["--exit-after-frames", "120"]);
+        .arg(png)
+        .args(["--exit-after-frames", "120"])
+        .args(extra)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         cmd.env("XDG_RUNTIME_DIR", "/tmp");
     }
     let mut child = cmd.spawn().expect("xvfb-run starts");
-    let out = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break status;
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            break;
         }
         if t0.elapsed() > Duration::from_secs(120) {
             let _ = child.kill();
             panic!("shipland view did not exit within 120 s");
         }
         std::thread::sleep(Duration::from_millis(100));
-    };
+    }
     let wall_s = t0.elapsed().as_secs_f64();
-    println!("shipland view, 120 frames under Xvfb: {wall_s:.1} s");
-    assert!(out.success(), "shipland view under xvfb-run failed: {out}");
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "shipland view under xvfb-run failed ({}): {stdout}{}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (stdout, wall_s)
+}
+
+#[test]
+fn the_window_survives_resizing_and_minimising() {
+    let dir = tmp_dir("app-resize");
+    let png = dir.join("app.png");
+    let (out, _) = view_under_xvfb(&png, &["--resize-cycle"]);
+    println!("{out}");
+    let sizes = out
+        .lines()
+        .find_map(|l| l.strip_prefix("surface sizes: "))
+        .unwrap_or_else(|| panic!("no surface sizes in {out}"));
+    for s in ["1600x900", "960x540", "320x240"] {
+        assert!(sizes.contains(s), "the surface was never {s}: {sizes}");
+    }
+    // back at its size, and still drawing the scene
+    let img = image::open(&png).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (1600, 900));
+    let rgb = img.into_raw();
+    let scene = region(&rgb, 1600, (380, 1000), (80, 880));
+    assert!(scene.distinct >= 200 && scene.top_share < 0.9);
+}
+
+#[test]
+fn the_window_under_xvfb_shows_the_scene_and_the_plots() {
+    let dir = tmp_dir("app-xvfb");
+    let png = dir.join("app.png");
+    let (out, wall_s) = view_under_xvfb(&png, &[]);
+    println!("shipland view, 120 frames under Xvfb: {wall_s:.1} s\n{out}");
     assert!(
         wall_s < 50.0,
         "120 frames took {wall_s:.1} s: the acceptance check allows 50"

@@ -61,6 +61,9 @@ pub struct ViewOptions {
     pub exit_after_frames: Option<u64>,
     /// Window size in logical pixels.
     pub size: (u32, u32),
+    /// Resize the window through several sizes, minimise and restore it while drawing (a test of the surface's
+    /// reconfiguration; with `exit_after_frames`).
+    pub resize_cycle: bool,
 }
 
 /// What a session did (printed by `shipland view` on exit).
@@ -74,6 +77,8 @@ pub struct ViewReport {
     pub mean_frame_s: f64,
     /// The files written (screenshots).
     pub files: Vec<PathBuf>,
+    /// The distinct sizes the window's surface was configured at.
+    pub surface_sizes: Vec<(u32, u32)>,
 }
 
 /// Runs the app until its window closes (or `exit_after_frames` frames are drawn).
@@ -130,5 +135,6 @@ pub fn run_viewer(opts: ViewOptions) -> Result<ViewReport, AppError> {
             viewer.frame_times_s.iter().sum::<f64>() / n as f64
         },
         files: viewer.written.clone(),
+        surface_sizes: viewer.surface_sizes(),
     })
 }

@@ -58,6 +58,19 @@ struct Gfx {
     egui_winit: egui_winit::State,
     scene_target: Option<SceneTarget>,
     scene_tex: egui::TextureId,
+    /// The distinct sizes the surface was configured at.
+    sizes: Vec<(u32, u32)>,
+}
+
+impl Gfx {
+    /// (Re)configures the surface at `config`'s size, and notes the size.
+    fn configure(&mut self) {
+        self.surface.configure(&self.device, &self.config);
+        let size = (self.config.width, self.config.height);
+        if !self.sizes.contains(&size) {
+            self.sizes.push(size);
+        }
+    }
 }
 
 /// The app: state, worker, egui context and, once the window exists, its GPU side.
@@ -109,6 +122,11 @@ impl Viewer {
             frame_times_s: Vec::new(),
             written: Vec::new(),
         }
+    }
+
+    /// The distinct sizes the window's surface was configured at.
+    pub fn surface_sizes(&self) -> Vec<(u32, u32)> {
+        self.gfx.as_ref().map(|g| g.sizes.clone()).unwrap_or_default()
     }
 
     /// The adapter's name, once the window is open.
@@ -245,6 +263,7 @@ impl Viewer {
             egui_winit,
             scene_target: None,
             scene_tex,
+            sizes: vec![(size.width.max(1), size.height.max(1))],
         })
     }
 
@@ -317,6 +336,9 @@ impl Viewer {
             self.frames_with_run += 1;
             self.frame_times_s.push(t0.elapsed().as_secs_f64());
         }
+        if self.opts.resize_cycle && loaded {
+            self.resize_step();
+        }
         let exit_now = loaded
             && self
                 .opts
@@ -342,6 +364,32 @@ impl Viewer {
         }
         if exit_now {
             event_loop.exit();
+        }
+    }
+}
+
+impl Viewer {
+    /// `--resize-cycle`: every 10 frames a new size (smaller, tiny, minimised, restored, back to the start).
+    fn resize_step(&mut self) {
+        let Some(gfx) = self.gfx.as_ref() else {
+            return;
+        };
+        let (w, h) = self.opts.size;
+        match self.frames_with_run {
+            10 => {
+                let _ = gfx
+                    .window
+                    .request_inner_size(LogicalSize::new(w * 3 / 5, h * 3 / 5));
+            }
+            20 => {
+                let _ = gfx.window.request_inner_size(LogicalSize::new(320, 240));
+            }
+            30 => gfx.window.set_minimized(true),
+            40 => gfx.window.set_minimized(false),
+            50 => {
+                let _ = gfx.window.request_inner_size(LogicalSize::new(w, h));
+            }
+            _ => {}
         }
     }
 }
@@ -467,7 +515,7 @@ fn draw(
     if (gfx.config.width, gfx.config.height) != (size.width, size.height) {
         gfx.config.width = size.width;
         gfx.config.height = size.height;
-        gfx.surface.configure(&gfx.device, &gfx.config);
+        gfx.configure();
     }
     let frame = match gfx.surface.get_current_texture() {
         wgpu::CurrentSurfaceTexture::Success(f) => f,
@@ -480,7 +528,7 @@ fn draw(
             return Ok(false);
         }
         wgpu::CurrentSurfaceTexture::Outdated => {
-            gfx.surface.configure(&gfx.device, &gfx.config);
+            gfx.configure();
             return Ok(false);
         }
         wgpu::CurrentSurfaceTexture::Lost => {
@@ -488,7 +536,7 @@ fn draw(
                 .instance
                 .create_surface(gfx.window.clone())
                 .map_err(|e| AppError::Surface(e.to_string()))?;
-            gfx.surface.configure(&gfx.device, &gfx.config);
+            gfx.configure();
             return Ok(false);
         }
         wgpu::CurrentSurfaceTexture::Validation => {
@@ -520,7 +568,7 @@ fn draw(
     gfx.queue.present(frame);
     if gfx.config.width == 0 {
         gfx.config.width = size.width;
-        gfx.surface.configure(&gfx.device, &gfx.config);
+        gfx.configure();
     }
     Ok(true)
 }
@@ -759,7 +807,7 @@ impl ApplicationHandler<Wake> for Viewer {
                 if size.width > 0 && size.height > 0 {
                     gfx.config.width = size.width;
                     gfx.config.height = size.height;
-                    gfx.surface.configure(&gfx.device, &gfx.config);
+                    gfx.configure();
                 }
                 gfx.window.request_redraw();
             }
