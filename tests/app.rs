@@ -286,6 +286,10 @@ fn xvfb_run() -> PathBuf {
 /// Runs `shipland view --preset paper --screenshot PNG --exit-after-frames 120 EXTRA` under xvfb-run on a
 /// 1600x900 screen; returns its stdout and wall time, and fails the test if it fails or hangs.
 fn view_under_xvfb(png: &Path, extra: &[&str]) -> (String, f64) {
+    // one at a time: `xvfb-run -a` picks a free display number by looking for lock files, which two runs started
+    // at once can both pick
+    static XVFB: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _one = XVFB.lock().unwrap_or_else(|e| e.into_inner());
     let xvfb = xvfb_run();
     let t0 = Instant::now();
     let mut cmd = Command::new(xvfb);
@@ -455,4 +459,25 @@ fn view_without_a_display_says_how_to_run_it() {
         String::from_utf8_lossy(&view.stderr),
         String::from_utf8_lossy(&run.stderr)
     );
+}
+
+#[test]
+fn save_and_load_the_draft_as_toml() {
+    let dir = tmp_dir("app-toml");
+    let file = dir.join("edited.toml");
+    let mut state = AppState::new(Scenario::paper());
+    state.draft.wind.gusts[1].peak_mps = [1.0, -7.5, 2.0];
+    state.draft.controller.observer_gain = 12.5;
+    state.draft_changed();
+    state.save_toml(&file).unwrap();
+    let mut other = AppState::new(Scenario::paper());
+    other.load_toml(&file).unwrap();
+    assert_eq!(other.draft, state.draft);
+    assert!(other.dirty, "a loaded scenario is marked for a re-run");
+    // a file the CLI rejects is rejected with the CLI's message, and the draft is kept
+    std::fs::write(&file, "name = \"x\"\nbogus = 1\n").unwrap();
+    let err = other.load_toml(&file).unwrap_err();
+    let cli = Scenario::from_file(&file).unwrap_err().to_string();
+    assert_eq!(err, cli);
+    assert_eq!(other.draft, state.draft);
 }

@@ -548,11 +548,11 @@ pub fn scene_input(ui: &egui::Ui, response: &egui::Response, state: &mut AppStat
     if !(primary || secondary || scroll != 0.0) {
         return;
     }
-    if let CameraMode::Preset(_) = state.camera {
-        if let Some(cam) = state.current_camera(aspect) {
-            state.orbit = Orbit::from_camera(&cam);
-            state.camera = CameraMode::Free;
-        }
+    if let CameraMode::Preset(_) = state.camera
+        && let Some(cam) = state.current_camera(aspect)
+    {
+        state.orbit = Orbit::from_camera(&cam);
+        state.camera = CameraMode::Free;
     }
     let d = response.drag_delta();
     let o = match state.camera {

@@ -89,18 +89,18 @@ pub fn plots_ui(ui: &mut egui::Ui, state: &mut AppState) {
                     );
                 }
             }
-            if let Some(c) = compare {
-                if !c.plots.estimate_n[0].is_empty() {
-                    p.line(
-                        line(
-                            &format!("est. dx {cmp_name}"),
-                            &c.plots.estimate_n[0],
-                            COMPARE_COLOR,
-                            1.2,
-                        )
-                        .style(dash()),
-                    );
-                }
+            if let Some(c) = compare
+                && !c.plots.estimate_n[0].is_empty()
+            {
+                p.line(
+                    line(
+                        &format!("est. dx {cmp_name}"),
+                        &c.plots.estimate_n[0],
+                        COMPARE_COLOR,
+                        1.2,
+                    )
+                    .style(dash()),
+                );
             }
         },
     ));

@@ -541,10 +541,11 @@ impl AppState {
 
     /// Switches the camera; the free camera starts from the camera shown before.
     pub fn select_camera(&mut self, mode: CameraMode) {
-        if mode == CameraMode::Free && self.camera != CameraMode::Free {
-            if let Some(cam) = self.current_camera(self.view_aspect) {
-                self.orbit = Orbit::from_camera(&cam);
-            }
+        if mode == CameraMode::Free
+            && self.camera != CameraMode::Free
+            && let Some(cam) = self.current_camera(self.view_aspect)
+        {
+            self.orbit = Orbit::from_camera(&cam);
         }
         self.camera = mode;
     }

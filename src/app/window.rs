@@ -126,7 +126,10 @@ impl Viewer {
 
     /// The distinct sizes the window's surface was configured at.
     pub fn surface_sizes(&self) -> Vec<(u32, u32)> {
-        self.gfx.as_ref().map(|g| g.sizes.clone()).unwrap_or_default()
+        self.gfx
+            .as_ref()
+            .map(|g| g.sizes.clone())
+            .unwrap_or_default()
     }
 
     /// The adapter's name, once the window is open.

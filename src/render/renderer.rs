@@ -676,7 +676,15 @@ impl Renderer {
             if opts.layers.ship {
                 build_ship(&mut self.tris, scene, snap, cam.unscale());
             }
-            build_view_meshes(&mut self.tris, scene, snap, cam, vh, *overview, &opts.layers);
+            build_view_meshes(
+                &mut self.tris,
+                scene,
+                snap,
+                cam,
+                vh,
+                *overview,
+                &opts.layers,
+            );
             let t1 = self.tris.verts.len() as u32;
             if opts.layers.glide_slope {
                 build_glide_curtain(&mut self.tris, scene, &mut self.scratch);
@@ -892,8 +900,8 @@ impl Renderer {
             }
         }
         if overview {
-            if let Some(p) = point_at_time(scene, scene.glide_end_s * 0.72)
-                .filter(|_| opts.layers.glide_slope)
+            if let Some(p) =
+                point_at_time(scene, scene.glide_end_s * 0.72).filter(|_| opts.layers.glide_slope)
             {
                 label(&mut o, p, "Glide slope", Vec2::new(-40.0, 40.0));
             }
