@@ -46,6 +46,9 @@ pub enum AppError {
     /// A bad option.
     #[error("{0}")]
     Option(String),
+    /// The first run failed, so there is nothing to show (with `--exit-after-frames`, which would wait forever).
+    #[error("the landing could not be flown: {0}")]
+    FirstRun(String),
 }
 
 /// What `shipland view` is asked for.

@@ -103,8 +103,15 @@ impl Viewer {
         });
         let mut state = AppState::new(opts.scenario.clone());
         state.compare_kind = opts.compare;
-        if let Ok(req) = state.make_request() {
-            worker.submit(req);
+        match state.make_request() {
+            Ok(req) => worker.submit(req),
+            Err(errors) => {
+                state.status = errors
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            }
         }
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::dark());
@@ -279,6 +286,13 @@ impl Viewer {
         self.state.advance(dt);
         while let Some(resp) = self.worker.try_recv() {
             self.state.accept(resp);
+        }
+        if self.opts.exit_after_frames.is_some()
+            && self.state.shown.is_none()
+            && self.state.pending.is_none()
+        {
+            let why = self.state.status.clone();
+            return self.fail(event_loop, AppError::FirstRun(why));
         }
         let Some(gfx) = self.gfx.as_mut() else {
             return;
