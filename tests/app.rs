@@ -186,16 +186,21 @@ fn the_worker_flies_the_newest_request_and_submitting_never_blocks() {
         w.fetch_add(1, Ordering::SeqCst);
     });
     let mut scenario = Scenario::paper();
-    let t0 = Instant::now();
+    let mut submit_s = 0.0;
     for id in 1..=4u64 {
         scenario.wind.gusts[0].peak_mps[1] = 3.0 * id as f64;
+        let t = Instant::now();
         worker.submit(RunRequest {
             id,
             scenario: scenario.clone(),
             compare: (id == 4).then_some(ControllerKind::Smc),
         });
+        submit_s += t.elapsed().as_secs_f64();
+        if id == 1 {
+            // the worker takes request 1 and flies it (over 0.1 s); 2, 3, 4 arrive meanwhile
+            std::thread::sleep(Duration::from_millis(20));
+        }
     }
-    let submit_s = t0.elapsed().as_secs_f64();
     assert!(submit_s < 0.05, "submitting 4 requests took {submit_s} s");
     let mut answers = Vec::new();
     while answers.last() != Some(&4) {
@@ -207,8 +212,13 @@ fn the_worker_flies_the_newest_request_and_submitting_never_blocks() {
         }
         answers.push(resp.id);
     }
-    // at most the one already in flight, then the newest: requests 2 and 3 are skipped
-    assert!(answers.len() <= 2, "flew {answers:?}");
+    // the one in flight, then the newest: requests 2 and 3, superseded while waiting, are never flown
+    assert!(answers == [1, 4] || answers == [4], "flew {answers:?}");
+    // each answer wakes the UI, right after it is sent
+    let t1 = Instant::now();
+    while wakes.load(Ordering::SeqCst) < answers.len() && t1.elapsed() < Duration::from_secs(2) {
+        std::thread::sleep(Duration::from_millis(1));
+    }
     assert_eq!(wakes.load(Ordering::SeqCst), answers.len());
 
     // an invalid request answers with the validation messages
@@ -480,4 +490,85 @@ fn save_and_load_the_draft_as_toml() {
     let cli = Scenario::from_file(&file).unwrap_err().to_string();
     assert_eq!(err, cli);
     assert_eq!(other.draft, state.draft);
+}
+
+/// Pixels of `rgba` (packed RGBA) for which `f(r, g, b)` holds.
+fn count_rgba(rgba: &[u8], f: impl Fn(i32, i32, i32) -> bool) -> usize {
+    rgba.chunks_exact(4)
+        .filter(|p| f(p[0] as i32, p[1] as i32, p[2] as i32))
+        .count()
+}
+
+#[test]
+fn the_apps_cameras_and_layers_draw_through_the_headless_renderer() {
+    use shipland::app::state::CameraMode;
+    use shipland::render::{CameraKind, Capture, Gpu};
+    let mut state = shown_state(ControllerKind::SmcDob);
+    let gpu = Gpu::headless().expect("an adapter (install mesa-vulkan-drivers)");
+    let (w, h) = (640u32, 360u32);
+    let aspect = w as f32 / h as f32;
+    state.view_aspect = aspect;
+    let mut cap = Capture::new(&gpu, w, h, false).unwrap();
+    let mut frame = |state: &AppState| {
+        let (opts, snap) = state.draw_options(aspect).unwrap();
+        let mut out = Vec::new();
+        cap.frame(
+            &gpu,
+            &state.shown.as_ref().unwrap().scene,
+            &snap,
+            &opts,
+            &mut out,
+        )
+        .unwrap();
+        out
+    };
+    let diff = |a: &[u8], b: &[u8]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (*x as i32 - *y as i32).unsigned_abs() as u64)
+            .sum::<u64>() as f64
+            / a.len() as f64
+    };
+
+    // the free camera starts where the overview was: the same picture (without the overview's deck inset, and
+    // with the subtitle naming the camera)
+    state.inset = false;
+    state.labels = false;
+    let overview = frame(&state);
+    state.select_camera(CameraMode::Free);
+    assert_eq!(state.camera, CameraMode::Free);
+    let free = frame(&state);
+    let d = diff(&overview, &free);
+    assert!(
+        d < 1.0,
+        "free camera's first picture differs by {d:.2} a channel"
+    );
+    // orbiting moves it
+    state.orbit.rotate(200.0, 0.0, h as f32);
+    let turned = frame(&state);
+    assert!(
+        diff(&overview, &turned) > 5.0,
+        "an orbit changes the picture"
+    );
+
+    // following the UAV: its orange body is in the view, at Gust 1
+    state.select_camera(CameraMode::Follow);
+    state.jump(Jump::Gust(0));
+    let follow = frame(&state);
+    let png = shipland::render::capture::encode_png(&follow, w, h, true).unwrap();
+    std::fs::write(tmp_dir("app-cameras").join("follow.png"), png).unwrap();
+    let orange = count_rgba(&follow, |r, g, b| r > 200 && g > 110 && g < 200 && b < 80);
+    assert!(orange > 100, "the followed UAV: {orange} orange pixels");
+
+    // layers: the actual path (green) goes with its toggle
+    state.select_camera(CameraMode::Preset(CameraKind::Overview));
+    state.jump(Jump::Touchdown);
+    let green = |rgba: &[u8]| count_rgba(rgba, |r, g, b| g > 120 && g > r + 50 && g > b + 30);
+    let with_path = green(&frame(&state));
+    state.layers.actual = false;
+    let without = green(&frame(&state));
+    assert!(
+        with_path > 500 && without < with_path / 20,
+        "green pixels {with_path} with the path, {without} without"
+    );
 }

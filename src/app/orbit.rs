@@ -39,10 +39,10 @@ impl Default for Orbit {
 }
 
 impl Orbit {
-    /// The follow camera's start: 40 m behind and above the UAV, true proportions.
+    /// The follow camera's start: 10 m behind and above the UAV, true proportions.
     pub fn follow_default() -> Orbit {
         Orbit {
-            distance_m: 40.0,
+            distance_m: 10.0,
             yaw_rad: std::f32::consts::PI + 0.5,
             pitch_rad: 0.3,
             fov_y_rad: 45f32.to_radians(),

@@ -584,6 +584,7 @@ impl AppState {
         opts.layers = self.layers;
         if !matches!(self.camera, CameraMode::Preset(_)) {
             opts.camera_override = self.current_camera(aspect);
+            opts.camera_name = Some(self.camera.name());
         }
         Some((opts, snap))
     }

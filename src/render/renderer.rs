@@ -52,6 +52,8 @@ pub struct DrawOptions {
     pub camera_override: Option<Camera>,
     /// What is drawn.
     pub layers: Layers,
+    /// The camera's name in the subtitle, where the caller placed it (`camera_override`); else `camera`'s name.
+    pub camera_name: Option<&'static str>,
 }
 
 impl DrawOptions {
@@ -63,6 +65,7 @@ impl DrawOptions {
             labels: true,
             camera_override: None,
             layers: Layers::ALL,
+            camera_name: None,
         }
     }
 }
@@ -925,7 +928,11 @@ impl Renderer {
             TextSize::Title,
             text_c,
         );
-        let sub = format!("t = {:.2} s, camera: {}", snap.t_s, opts.camera.name());
+        let sub = format!(
+            "t = {:.2} s, camera: {}",
+            snap.t_s,
+            opts.camera_name.unwrap_or(opts.camera.name())
+        );
         let sw = o.atlas.width_of(&sub, TextSize::Legend);
         o.text(
             &sub,
