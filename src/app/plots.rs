@@ -243,8 +243,13 @@ impl<'v> PlotFrame<'v> {
             .include_x(0.0)
             .include_x(self.end)
             .link_axis(self.link, [true, false])
-            .y_axis_label(unit.to_string())
-            .y_axis_min_width(38.0)
+            // tick labels down to 14 points apart: the plots are short, and egui_plot's steps are powers of ten
+            .custom_y_axes(vec![
+                egui_plot::AxisHints::new_y()
+                    .label(unit.to_string())
+                    .label_spacing(14.0..=22.0)
+                    .min_thickness(40.0),
+            ])
             .show(ui, move |p| {
                 shade(p, view);
                 body(p);
