@@ -451,11 +451,10 @@ fn real_main(cli: Cli) -> Result<()> {
             if threads == 0 {
                 bail!("--threads must be at least 1");
             }
-            if let Some([_, m]) = shard {
-                if m > runs {
+            if let Some([_, m]) = shard
+                && m > runs {
                     bail!("--shard ?/{m}: more shards than --runs {runs}");
                 }
-            }
             if s.dispersion.is_none() {
                 eprintln!(
                     "note: the scenario has no [dispersion] section: every run flies the same landing"
@@ -645,7 +644,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 resize_cycle,
             })?;
             if exit_after_frames.is_some() {
-                println!(
+                outln!(
                     "{} frames with the run shown on {}, {:.1} ms a frame",
                     report.frames,
                     report.adapter,
@@ -656,10 +655,10 @@ fn real_main(cli: Cli) -> Result<()> {
                     .iter()
                     .map(|(w, h)| format!("{w}x{h}"))
                     .collect();
-                println!("surface sizes: {}", sizes.join(", "));
+                outln!("surface sizes: {}", sizes.join(", "));
             }
             for f in &report.files {
-                println!("wrote {}", f.display());
+                outln!("wrote {}", f.display());
             }
         }
         Command::Preset { name } => {

@@ -405,8 +405,7 @@ fn write_frames(
         } => {
             let mut stdin = child.stdin.take().expect("piped");
             let mut failed = None;
-            let mut count = 0u64;
-            for frame in recv.iter() {
+            for (count, frame) in recv.iter().enumerate() {
                 if frame.len() != expected {
                     failed = Some(format!(
                         "frame {count} has {} bytes, not {expected}",
@@ -418,7 +417,6 @@ fn write_frames(
                     failed = Some(format!("writing frame {count} to ffmpeg: {e}"));
                     break;
                 }
-                count += 1;
                 let _ = back.send(frame);
             }
             drop(stdin);

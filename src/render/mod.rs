@@ -141,13 +141,12 @@ impl RenderRequest {
                 CameraKind::ALL.map(|k| k.name()).join(", ")
             ))
         })?;
-        if let Some(t) = self.time_s {
-            if !t.is_finite() || t < 0.0 {
+        if let Some(t) = self.time_s
+            && (!t.is_finite() || t < 0.0) {
                 return Err(RenderError::Option(format!(
                     "--time {t}: must be a finite number of seconds >= 0"
                 )));
             }
-        }
         if self.fps == 0 || self.fps > 240 {
             return Err(RenderError::Option(format!(
                 "--fps {}: must be in [1, 240]",

@@ -892,8 +892,8 @@ impl Renderer {
                 label(&mut o, g.position_m, &text, Vec2::new(14.0, 14.0));
             }
         }
-        if let Some((t, p)) = scene.touchdown {
-            if snap.t_s >= t {
+        if let Some((t, p)) = scene.touchdown
+            && snap.t_s >= t {
                 label(
                     &mut o,
                     p,
@@ -901,7 +901,6 @@ impl Renderer {
                     Vec2::new(-110.0, 30.0),
                 );
             }
-        }
         if overview {
             if let Some(p) =
                 point_at_time(scene, scene.glide_end_s * 0.72).filter(|_| opts.layers.glide_slope)
@@ -1487,11 +1486,10 @@ fn build_lines(
             scratch.push(*p);
         }
     }
-    if let Some(i) = scene.phase.iter().position(|&ph| ph != 0) {
-        if i > 0 && layers.nominal {
+    if let Some(i) = scene.phase.iter().position(|&ph| ph != 0)
+        && i > 0 && layers.nominal {
             scratch.insert(0, scene.nominal_m[i - 1]);
         }
-    }
     l.polyline(scratch, palette::ITP.linear(), 6.0 * w_scale, 0.0, 1.0);
     // actual path up to now
     scratch.clear();
