@@ -452,9 +452,10 @@ fn real_main(cli: Cli) -> Result<()> {
                 bail!("--threads must be at least 1");
             }
             if let Some([_, m]) = shard
-                && m > runs {
-                    bail!("--shard ?/{m}: more shards than --runs {runs}");
-                }
+                && m > runs
+            {
+                bail!("--shard ?/{m}: more shards than --runs {runs}");
+            }
             if s.dispersion.is_none() {
                 eprintln!(
                     "note: the scenario has no [dispersion] section: every run flies the same landing"

@@ -151,12 +151,21 @@ fn physics_rate_is_converged() {
             let d_pos_m = ((td.longitudinal_error_m - r_td.longitudinal_error_m).powi(2)
                 + (td.lateral_error_m - r_td.lateral_error_m).powi(2))
             .sqrt();
-            assert!(d_pos_m < 5e-4, "{kind} at {hz} Hz: touchdown point {d_pos_m} m from 2 kHz");
+            assert!(
+                d_pos_m < 5e-4,
+                "{kind} at {hz} Hz: touchdown point {d_pos_m} m from 2 kHz"
+            );
             let d_sink = (td.sink_rate_mps - r_td.sink_rate_mps).abs();
-            assert!(d_sink < 2e-3, "{kind} at {hz} Hz: sink rate {d_sink} m/s from 2 kHz");
+            assert!(
+                d_sink < 2e-3,
+                "{kind} at {hz} Hz: sink rate {d_sink} m/s from 2 kHz"
+            );
             let rel = (s.tracking.max_error_m - reference.tracking.max_error_m).abs()
                 / reference.tracking.max_error_m;
-            assert!(rel < 0.01, "{kind} at {hz} Hz: max tracking error {rel} relative to 2 kHz");
+            assert!(
+                rel < 0.01,
+                "{kind} at {hz} Hz: max tracking error {rel} relative to 2 kHz"
+            );
         }
     }
 }

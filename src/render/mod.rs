@@ -142,11 +142,12 @@ impl RenderRequest {
             ))
         })?;
         if let Some(t) = self.time_s
-            && (!t.is_finite() || t < 0.0) {
-                return Err(RenderError::Option(format!(
-                    "--time {t}: must be a finite number of seconds >= 0"
-                )));
-            }
+            && (!t.is_finite() || t < 0.0)
+        {
+            return Err(RenderError::Option(format!(
+                "--time {t}: must be a finite number of seconds >= 0"
+            )));
+        }
         if self.fps == 0 || self.fps > 240 {
             return Err(RenderError::Option(format!(
                 "--fps {}: must be in [1, 240]",

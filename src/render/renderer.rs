@@ -893,14 +893,15 @@ impl Renderer {
             }
         }
         if let Some((t, p)) = scene.touchdown
-            && snap.t_s >= t {
-                label(
-                    &mut o,
-                    p,
-                    &format!("Touchdown t = {t:.2} s"),
-                    Vec2::new(-110.0, 30.0),
-                );
-            }
+            && snap.t_s >= t
+        {
+            label(
+                &mut o,
+                p,
+                &format!("Touchdown t = {t:.2} s"),
+                Vec2::new(-110.0, 30.0),
+            );
+        }
         if overview {
             if let Some(p) =
                 point_at_time(scene, scene.glide_end_s * 0.72).filter(|_| opts.layers.glide_slope)
@@ -1487,9 +1488,11 @@ fn build_lines(
         }
     }
     if let Some(i) = scene.phase.iter().position(|&ph| ph != 0)
-        && i > 0 && layers.nominal {
-            scratch.insert(0, scene.nominal_m[i - 1]);
-        }
+        && i > 0
+        && layers.nominal
+    {
+        scratch.insert(0, scene.nominal_m[i - 1]);
+    }
     l.polyline(scratch, palette::ITP.linear(), 6.0 * w_scale, 0.0, 1.0);
     // actual path up to now
     scratch.clear();
