@@ -11,5 +11,5 @@ $SUDO apt-get update -q
 $SUDO apt-get install -y -q --no-install-recommends \
   build-essential pkg-config ca-certificates \
   mesa-vulkan-drivers libvulkan1 libegl1 libegl-mesa0 libgl1-mesa-dri \
-  xvfb xauth libxcursor1 libxi6 libxkbcommon-x11-0 libxrandr2 \
+  xvfb xauth libxcursor1 libxi6 libxkbcommon-x11-0 libxrandr2 libx11-xcb1 \
   ffmpeg
