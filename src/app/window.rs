@@ -167,8 +167,7 @@ impl Viewer {
                 .create_window(attrs)
                 .map_err(|e| AppError::NoDisplay(e.to_string()))?,
         );
-        let backends =
-            wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL);
+        let backends = crate::render::gpu::backends();
         let mut desc = wgpu::InstanceDescriptor::new_with_display_handle_from_env(Box::new(
             event_loop.owned_display_handle(),
         ));
@@ -177,35 +176,13 @@ impl Viewer {
         let surface = instance
             .create_surface(window.clone())
             .map_err(|e| AppError::Surface(e.to_string()))?;
-        let force_fallback = std::env::var("WGPU_FORCE_FALLBACK_ADAPTER").is_ok_and(|v| v == "1");
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::None,
-            force_fallback_adapter: force_fallback,
-            compatible_surface: Some(&surface),
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| {
-            AppError::Render(crate::render::RenderError::NoAdapter {
-                backends: format!("{backends:?}"),
-                detail: e.to_string(),
-            })
-        })?;
-        let info = adapter.get_info();
-        let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("shipland view"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits,
-            experimental_features: wgpu::ExperimentalFeatures::disabled(),
-            memory_hints: wgpu::MemoryHints::Performance,
-            trace: wgpu::Trace::Off,
-        }))
-        .map_err(|e| {
-            AppError::Render(crate::render::RenderError::Device(format!(
-                "{} ({:?}): {e}",
-                info.name, info.backend
-            )))
-        })?;
+        let crate::render::Gpu {
+            instance,
+            adapter,
+            device,
+            queue,
+            info,
+        } = crate::render::Gpu::open(instance, backends, Some(&surface), "shipland view")?;
         let caps = surface.get_capabilities(&adapter);
         // egui prefers a gamma-space target; it handles an sRGB one too
         let format = caps

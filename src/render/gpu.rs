@@ -20,20 +20,35 @@ pub struct Gpu {
 /// The packages that give a machine without a GPU a software adapter (Debian and Ubuntu names).
 pub const SOFTWARE_ADAPTER_PACKAGES: &str = "mesa-vulkan-drivers libvulkan1";
 
+/// The backends to try: `WGPU_BACKEND` (`vulkan`, `gl`) when set, else Vulkan and GL.
+pub fn backends() -> wgpu::Backends {
+    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
+}
+
 impl Gpu {
-    /// Opens an adapter without a surface. Backends come from `WGPU_BACKEND` (`vulkan`, `gl`), else Vulkan and GL;
+    /// Opens an adapter without a surface. Backends come from [`backends`];
     /// `WGPU_FORCE_FALLBACK_ADAPTER=1` picks the CPU adapter on a machine that also has a GPU.
     pub fn headless() -> Result<Gpu, RenderError> {
-        let backends =
-            wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL);
+        let backends = backends();
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         desc.backends = backends;
-        let instance = wgpu::Instance::new(desc);
+        Gpu::open(wgpu::Instance::new(desc), backends, None, "shipland")
+    }
+
+    /// Opens an adapter and its device on `instance` (made for `backends`), able to present to `surface` when one is
+    /// given (the desktop app's window), with the limits of WebGL2 raised to the adapter's resolution limits.
+    /// `WGPU_FORCE_FALLBACK_ADAPTER=1` picks the CPU adapter on a machine that also has a GPU.
+    pub fn open(
+        instance: wgpu::Instance,
+        backends: wgpu::Backends,
+        surface: Option<&wgpu::Surface<'_>>,
+        label: &str,
+    ) -> Result<Gpu, RenderError> {
         let force_fallback = std::env::var("WGPU_FORCE_FALLBACK_ADAPTER").is_ok_and(|v| v == "1");
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::None,
             force_fallback_adapter: force_fallback,
-            compatible_surface: None,
+            compatible_surface: surface,
             apply_limit_buckets: false,
         }))
         .map_err(|e| RenderError::NoAdapter {
@@ -43,7 +58,7 @@ impl Gpu {
         let info = adapter.get_info();
         let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("shipland"),
+            label: Some(label),
             required_features: wgpu::Features::empty(),
             required_limits: limits,
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
