@@ -12,18 +12,8 @@ use crate::wind::{DrydenTurbulence, ShipAirwake, VonKarmanTurbulence, Wind, vonk
 use glam::DVec3;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::Once;
 
-const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 const W: u32 = 1400;
-
-fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // the font is embedded and valid; a failure here would show as missing text, never a panic
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-}
 
 /// Why a figure could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -54,7 +44,12 @@ fn atomic_png(
     size: (u32, u32),
     draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), PlotError>,
 ) -> Result<(), PlotError> {
-    register_font();
+    let plot_err = |e: crate::report::plots::PlotError| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    // the report's font registration: one embedded copy of DejaVu Sans serves both
+    crate::report::plots::register_font().map_err(plot_err)?;
     let (w, h) = size;
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
@@ -64,7 +59,7 @@ fn atomic_png(
         root.present().map_err(draw_err(path))?;
     }
     let png = crate::report::plots::encode_png(&path.display().to_string(), w, h, &rgb)
-        .map_err(draw_err(path))?;
+        .map_err(plot_err)?;
     crate::output::write_atomic(path, &png)?;
     Ok(())
 }
