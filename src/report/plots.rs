@@ -26,7 +26,8 @@ pub use plotters::style::RGBColor;
 /// The font family name the embedded font is registered under.
 pub const FONT_FAMILY: &str = "sans-serif";
 
-static FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+/// DejaVu Sans (assets/fonts), embedded once for every figure and the 3D renderer's text.
+pub static FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Black, for true values and text.
 pub const BLACK: RGBColor = RGBColor(0, 0, 0);
