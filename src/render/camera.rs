@@ -115,15 +115,15 @@ fn overview(scene: &Scene, aspect: f32) -> Camera {
         })
         .collect();
     // the box fills 88 % of the width and 70 % of the height (room for the title, legend and inset)
+    let camera_at = |d: f32, target: Vec3| Camera {
+        eye_m: target + dir * d,
+        target_m: target,
+        fov_y_rad: fov,
+        near_m: 1.0,
+        exaggeration: ex,
+    };
     let fits = |d: f32, target: Vec3| {
-        let cam = Camera {
-            eye_m: target + dir * d,
-            target_m: target,
-            fov_y_rad: fov,
-            near_m: 1.0,
-            exaggeration: ex,
-        };
-        let m = cam.clip_from_world(aspect);
+        let m = camera_at(d, target).clip_from_world(aspect);
         let (mut x0, mut x1, mut y0, mut y1) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
         for c in &corners {
             let p = m * c.extend(1.0);
@@ -151,26 +151,14 @@ fn overview(scene: &Scene, aspect: f32) -> Camera {
         d = b;
         // re-centre: shift the target so the box sits at the middle left-right and slightly low
         let (x0, x1, y0, y1) = fits(d, target);
-        let cam = Camera {
-            eye_m: target + dir * d,
-            target_m: target,
-            fov_y_rad: fov,
-            near_m: 1.0,
-            exaggeration: ex,
-        };
+        let cam = camera_at(d, target);
         let right = (cam.target_m - cam.eye_m).cross(Vec3::Z).normalize();
         let up = right.cross(cam.target_m - cam.eye_m).normalize();
         let half_h = d * (fov / 2.0).tan();
         let half_w = half_h * aspect;
         target += right * ((x0 + x1) / 2.0) * half_w + up * ((y0 + y1) / 2.0 + 0.09) * half_h;
     }
-    Camera {
-        eye_m: target + dir * d,
-        target_m: target,
-        fov_y_rad: fov,
-        near_m: 1.0,
-        exaggeration: ex,
-    }
+    camera_at(d, target)
 }
 
 /// Behind the UAV, on the line from the deck target through the UAV, so the ship is ahead.
