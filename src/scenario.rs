@@ -87,13 +87,54 @@ pub enum ScenarioError {
 }
 
 /// A 3-vector written either as one number (the same on every axis) or as `[x, y, z]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Axes3 {
     /// The same value on x, y and z.
     Same(f64),
     /// One value per axis.
     PerAxis([f64; 3]),
+}
+
+/// Reads a number or an array of exactly three numbers, and says which of the two was expected otherwise (serde's
+/// untagged enums only say "did not match any variant").
+impl<'de> Deserialize<'de> for Axes3 {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Axes3;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number (the same on x, y and z) or an array of three numbers [x, y, z]")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Axes3, E> {
+                Ok(Axes3::Same(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Axes3, E> {
+                Ok(Axes3::Same(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Axes3, E> {
+                Ok(Axes3::Same(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Axes3, A::Error> {
+                let mut a = [0.0; 3];
+                let mut n = 0usize;
+                while let Some(v) = seq.next_element::<f64>()? {
+                    if n < 3 {
+                        a[n] = v;
+                    }
+                    n += 1;
+                }
+                if n != 3 {
+                    return Err(serde::de::Error::custom(format!(
+                        "an array of {n} numbers: must be one number (the same on x, y and z) or an array of three \
+                         numbers [x, y, z]"
+                    )));
+                }
+                Ok(Axes3::PerAxis(a))
+            }
+        }
+        d.deserialize_any(Visitor)
+    }
 }
 
 impl Axes3 {
@@ -637,14 +678,24 @@ pub struct AirwakeConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TouchdownConfig {
-    /// Relative sink rate above which the landing is `hard_landing`.
+    /// Relative sink rate above which the landing is `hard_landing` (the gear's limit load).
     pub max_sink_rate_mps: f64,
+    /// Relative sink rate above which the gear fails and the landing is `crashed` (its ultimate load). The default,
+    /// 4.5 m/s, is 1.5 × the default limit of 3 m/s: the factor of safety between limit and ultimate loads of
+    /// FAR/CS 25.303, applied to the sink rate because a spring–damper gear's peak load grows with it linearly.
+    #[serde(default = "default_crash_sink")]
+    pub crash_sink_rate_mps: f64,
+}
+
+fn default_crash_sink() -> f64 {
+    4.5
 }
 
 impl Default for TouchdownConfig {
     fn default() -> Self {
         TouchdownConfig {
             max_sink_rate_mps: 3.0,
+            crash_sink_rate_mps: default_crash_sink(),
         }
     }
 }
@@ -744,6 +795,48 @@ impl DispersionConfig {
     }
 }
 
+/// The longest parser message quoted in an error (a value quoted by the parser is cut to fit, so a 50 MB line
+/// gives a short message, not a 50 MB one).
+pub const MAX_PARSE_MESSAGE_CHARS: usize = 240;
+
+/// Cuts `s` to at most `max` characters, marking the cut.
+fn clip(s: &str, max: usize) -> String {
+    match s.char_indices().nth(max) {
+        None => s.to_string(),
+        Some((i, _)) => format!("{}… ({} more characters)", &s[..i], s[i..].chars().count()),
+    }
+}
+
+/// Deserialises a scenario, with errors as `line L, column C, key `a.b[1].c`: what is wrong`: the position from the
+/// parser's span, the key path from `serde_path_to_error`, and the parser's own words, never the source line
+/// (which may be megabytes long).
+fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    let located = |message: &str, span: Option<std::ops::Range<usize>>, path: Option<String>| {
+        let mut out = String::from(if path.is_none() { "TOML syntax error at " } else { "" });
+        if let Some(span) = span {
+            let start = span.start.min(text.len());
+            let before = &text.as_bytes()[..start];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            out.push_str(&format!("line {line}, column {column}, "));
+        } else if path.is_none() {
+            out.push_str("an unknown position, ");
+        }
+        if let Some(path) = path.filter(|p| !p.is_empty() && p != ".") {
+            out.push_str(&format!("key `{path}`: "));
+        }
+        out.push_str(&clip(message.trim(), MAX_PARSE_MESSAGE_CHARS));
+        out
+    };
+    let de = toml::Deserializer::parse(text).map_err(|e| located(e.message(), e.span(), None))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        located(inner.message(), inner.span(), Some(path))
+    })
+}
+
 /// Collects field errors while walking a scenario.
 struct Checker {
     errors: Vec<FieldError>,
@@ -765,23 +858,29 @@ impl Checker {
             true
         }
     }
-    fn range(&mut self, path: &str, v: f64, lo: f64, hi: f64) {
-        if !(v.is_finite() && v >= lo && v <= hi) {
+    /// Whether `v` is finite and in [lo, hi]; records an error if not.
+    fn range(&mut self, path: &str, v: f64, lo: f64, hi: f64) -> bool {
+        let ok = v.is_finite() && v >= lo && v <= hi;
+        if !ok {
             self.push(
                 path,
                 v,
                 &format!("a finite number in [{}, {}]", fmt_value(lo), fmt_value(hi)),
             );
         }
+        ok
     }
-    fn positive(&mut self, path: &str, v: f64, hi: f64) {
-        if !(v.is_finite() && v > 0.0 && v <= hi) {
+    /// Whether `v` is finite and in (0, hi]; records an error if not.
+    fn positive(&mut self, path: &str, v: f64, hi: f64) -> bool {
+        let ok = v.is_finite() && v > 0.0 && v <= hi;
+        if !ok {
             self.push(
                 path,
                 v,
                 &format!("a finite number > 0 and <= {}", fmt_value(hi)),
             );
         }
+        ok
     }
     fn vec3(&mut self, path: &str, v: [f64; 3], lo: f64, hi: f64) {
         for (i, x) in v.iter().enumerate() {
@@ -795,13 +894,17 @@ impl Checker {
     }
     fn axes_positive(&mut self, path: &str, v: Axes3, hi: f64) {
         match v {
-            Axes3::Same(x) => self.positive(path, x, hi),
+            Axes3::Same(x) => {
+                self.positive(path, x, hi);
+            }
             Axes3::PerAxis(a) => self.vec3_positive(path, a, hi),
         }
     }
     fn axes_nonneg(&mut self, path: &str, v: Axes3, hi: f64) {
         match v {
-            Axes3::Same(x) => self.range(path, x, 0.0, hi),
+            Axes3::Same(x) => {
+                self.range(path, x, 0.0, hi);
+            }
             Axes3::PerAxis(a) => self.vec3(path, a, 0.0, hi),
         }
     }
@@ -830,7 +933,9 @@ impl Scenario {
                     allowed: "one of \"light\", \"moderate\", \"severe\", or give wind.turbulence.sigma_mps"
                         .into(),
                 }),
-                (None, Some(s)) => c.range("wind.turbulence.sigma_mps", s, 0.0, 20.0),
+                (None, Some(s)) => {
+                    c.range("wind.turbulence.sigma_mps", s, 0.0, 20.0);
+                }
                 (Some(_), None) => {}
             }
             c.range(
@@ -932,9 +1037,9 @@ impl Scenario {
 
     /// Parses and validates scenario text. `origin` names the file (or preset) in messages.
     pub fn from_toml_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse {
+        let scenario: Scenario = parse_toml(text).map_err(|message| ScenarioError::Parse {
             origin: origin.to_string(),
-            message: e.to_string().trim().to_string(),
+            message,
         })?;
         scenario
             .validate()
@@ -1021,7 +1126,19 @@ impl Scenario {
                 });
             }
         }
-        c.range("simulation.log_rate_hz", s.log_rate_hz, 1.0, 10000.0);
+        if c.range("simulation.log_rate_hz", s.log_rate_hz, 1.0, 10000.0) {
+            let ratio = s.physics_rate_hz / s.log_rate_hz;
+            if s.physics_rate_hz.is_finite() && (ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9) {
+                c.errors.push(FieldError {
+                    path: "simulation.log_rate_hz".into(),
+                    value: fmt_value(s.log_rate_hz),
+                    allowed: format!(
+                        "a whole divisor of simulation.physics_rate_hz ({}), so that every row is a physics step",
+                        fmt_value(s.physics_rate_hz)
+                    ),
+                });
+            }
+        }
         c.range("simulation.end_time_s", s.end_time_s, 1.0, 3600.0);
         c.range("simulation.post_touchdown_s", s.post_touchdown_s, 0.0, 60.0);
         c.range("simulation.gravity_mps2", s.gravity_mps2, 0.0, 30.0);
@@ -1264,11 +1381,17 @@ impl Scenario {
             c.range(&format!("wind.gusts[{i}].hold_s"), g.hold_s, 0.0, 600.0);
             c.positive(&format!("wind.gusts[{i}].decay_s"), g.decay_s, 600.0);
         }
-        c.positive(
-            "touchdown.max_sink_rate_mps",
-            self.touchdown.max_sink_rate_mps,
-            20.0,
-        );
+        let td = &self.touchdown;
+        if c.positive("touchdown.max_sink_rate_mps", td.max_sink_rate_mps, 20.0)
+            && c.positive("touchdown.crash_sink_rate_mps", td.crash_sink_rate_mps, 100.0)
+            && td.crash_sink_rate_mps <= td.max_sink_rate_mps
+        {
+            let allowed = format!(
+                "above touchdown.max_sink_rate_mps ({}): the gear fails beyond its hard-landing limit",
+                fmt_value(td.max_sink_rate_mps)
+            );
+            c.push("touchdown.crash_sink_rate_mps", td.crash_sink_rate_mps, &allowed);
+        }
         if let Some(m) = self.controller.nominal_mass_kg {
             c.positive("controller.nominal_mass_kg", m, 10000.0);
         }
@@ -1358,6 +1481,67 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("simulation_typo"), "{err}");
+    }
+
+    fn parse_error(text: &str) -> String {
+        Scenario::from_toml_str(text, "x.toml")
+            .unwrap_err()
+            .to_string()
+    }
+
+    /// Regression: a type error named no key, and a 50 MB line came back as a 52 MB message.
+    #[test]
+    fn type_errors_name_the_key_path_and_never_echo_the_line() {
+        let err = parse_error(&PAPER_TOML.replace("mass_kg = 40.0", "mass_kg = \"heavy\""));
+        assert!(err.contains("key `uav.mass_kg`"), "{err}");
+        assert!(err.contains("line 22, column 11"), "{err}");
+        assert!(err.contains("expected f64"), "{err}");
+        let huge = "x".repeat(5_000_000);
+        let err = parse_error(&PAPER_TOML.replace("mass_kg = 40.0", &format!("mass_kg = \"{huge}\"")));
+        // the message is the parser's words cut at MAX_PARSE_MESSAGE_CHARS, plus the file, position and key
+        assert!(err.len() < MAX_PARSE_MESSAGE_CHARS + 200, "{} bytes", err.len());
+        assert!(err.contains("key `uav.mass_kg`"), "{}", &err[..200]);
+        let err = parse_error(&format!("name = \"{huge}\nx = 1\n"));
+        assert!(err.len() < 400, "a syntax error gave {} bytes", err.len());
+        assert!(err.contains("TOML syntax error at line 1"), "{err}");
+    }
+
+    /// Regression: `kp = [1.2, 1.0]` said "did not match any variant of untagged enum Axes3".
+    #[test]
+    fn a_three_axis_value_says_what_it_accepts() {
+        let err = parse_error(&PAPER_TOML.replace("kp = 1.2 ", "kp = [1.2, 1.0] "));
+        assert!(err.contains("key `controller.kp`"), "{err}");
+        assert!(err.contains("an array of 2 numbers"), "{err}");
+        assert!(err.contains("one number (the same on x, y and z) or an array of three numbers"), "{err}");
+        assert!(!err.contains("untagged"), "{err}");
+        let err = parse_error(&PAPER_TOML.replace("kp = 1.2 ", "kp = \"fast\" "));
+        assert!(err.contains("key `controller.kp`") && err.contains("array of three numbers"), "{err}");
+        let ok = Scenario::from_toml_str(&PAPER_TOML.replace("kp = 1.2 ", "kp = [1.2, 1, 2] "), "x.toml").unwrap();
+        assert_eq!(ok.controller.kp, Axes3::PerAxis([1.2, 1.0, 2.0]));
+        let ok = Scenario::from_toml_str(&PAPER_TOML.replace("kp = 1.2 ", "kp = 2 "), "x.toml").unwrap();
+        assert_eq!(ok.controller.kp, Axes3::Same(2.0));
+    }
+
+    /// Regression: 300 Hz at 500 Hz physics was silently logged at 250 Hz.
+    #[test]
+    fn a_log_rate_that_does_not_divide_the_physics_rate_is_refused() {
+        let err = parse_error(&PAPER_TOML.replace("log_rate_hz = 100.0", "log_rate_hz = 300.0"));
+        assert!(err.contains("`simulation.log_rate_hz` = 300"), "{err}");
+        assert!(err.contains("whole divisor of simulation.physics_rate_hz (500)"), "{err}");
+        for ok in ["500.0", "250.0", "1.0"] {
+            let text = PAPER_TOML.replace("log_rate_hz = 100.0", &format!("log_rate_hz = {ok}"));
+            assert!(Scenario::from_toml_str(&text, "x.toml").is_ok(), "{ok} Hz refused");
+        }
+    }
+
+    #[test]
+    fn the_crash_limit_lies_above_the_hard_landing_limit() {
+        let err = parse_error(&PAPER_TOML.replace(
+            "max_sink_rate_mps = 3.0",
+            "max_sink_rate_mps = 3.0\ncrash_sink_rate_mps = 2.0",
+        ));
+        assert!(err.contains("`touchdown.crash_sink_rate_mps` = 2"), "{err}");
+        assert!(err.contains("above touchdown.max_sink_rate_mps (3)"), "{err}");
     }
 
     #[test]
