@@ -22,11 +22,14 @@ use serde::Serialize;
 pub enum Outcome {
     /// First contact by the gear on the flight deck, within the sink-rate limit, still on the deck at the end.
     Landed,
-    /// Gear on the deck, but the relative sink rate at contact was over the scenario's limit.
+    /// Gear on the deck, but the relative sink rate at contact was over `touchdown.max_sink_rate_mps` (the gear's
+    /// limit load), though within `touchdown.crash_sink_rate_mps`. It stays a hard landing wherever the UAV ends up.
     HardLanding,
-    /// First contact off the flight deck, or off the deck at the end of the run.
+    /// First contact by the gear off the flight deck, or a landing within the limits that left the flight deck
+    /// (bounced or slid off) by the end of the run.
     MissedDeck,
-    /// The fuselage touched the ship, or any part of the UAV touched the sea.
+    /// The fuselage touched the ship, any part of the UAV touched the sea, or the gear met the deck faster than
+    /// `touchdown.crash_sink_rate_mps` (its ultimate load: the gear fails).
     Crashed,
     /// A non-finite state, or a tracking error beyond `simulation.divergence_error_m`.
     Diverged,
@@ -135,7 +138,8 @@ pub struct Touchdown {
     pub relative_roll_deg: f64,
     /// Pitch relative to the deck.
     pub relative_pitch_deg: f64,
-    /// Whether rapier reported a collision-start event for it.
+    /// Whether rapier had reported a collision-start event between the UAV and the ship by the step of first contact:
+    /// an independent check of the contact found in the narrow phase's manifolds, which decides the touchdown.
     pub contact_event: bool,
     /// The deck's velocity at the contact point, as rapier's kinematic body moves it.
     #[serde(skip)]
@@ -171,6 +175,10 @@ pub const PARK_MARGIN_M: f64 = 30.0;
 /// CCD is on near the ship only above this speed relative to the deck: 10 mm a step at 500 Hz, a fifth of a gear
 /// foot's radius.
 pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
+
+/// The most samples a run logs (about 4 GB of [`Sample`]s). A run that would log more ends as `timeout` there, with
+/// its reason: lower `simulation.log_rate_hz` or `simulation.end_time_s`.
+pub const MAX_LOG_SAMPLES: usize = 10_000_000;
 
 /// A loss of contact shorter than this is contact chatter, not a bounce.
 pub const BOUNCE_MIN_S: f64 = 0.02;
@@ -286,13 +294,26 @@ impl Sim {
             world_from_body: desired_attitude,
             angvel_radps: DVec3::ZERO,
         };
-        // The vehicle is trimmed at t = 0: its propulsion already applies the first command.
+        // The vehicle is trimmed at t = 0 for steady flight along the reference: against its weight and against the
+        // drag it meets there. The controller starts from that trim (an observer's estimate at the drag, an
+        // integrator at the state that cancels it), and the propulsion already applies the first command, so the
+        // run starts without a transient and the tracking error measures the gusts.
+        let wind0_mps = wind.velocity_mps(0.0, uav0.position_m);
+        let drag0_n = vehicle::drag_force_n(
+            uav0.world_from_body,
+            uav0.velocity_mps,
+            wind0_mps,
+            params.drag_area_m2,
+            s.simulation.air_density_kgpm3,
+        );
+        controller.trim(drag0_n);
+        let weight0_n = DVec3::new(0.0, 0.0, params.mass_kg * s.simulation.gravity_mps2);
         let first = controller.update(&ControlInput {
             t_s: 0.0,
             position_m: uav0.position_m,
             velocity_mps: uav0.velocity_mps,
             reference: r0.jet,
-            applied_force_n: -DVec3::new(0.0, 0.0, -params.mass_kg * s.simulation.gravity_mps2),
+            applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
         });
         let mut actuator = Actuator::new(
             params.max_control_force_n,
@@ -311,7 +332,12 @@ impl Sim {
             &params,
             uav0,
         );
-        let capacity = (s.simulation.end_time_s * s.simulation.log_rate_hz).ceil() as usize + 4;
+        // The log is reserved for the nominal flight (touchdown, then `post_touchdown_s`, and a second of margin),
+        // not for `end_time_s`: a 10 kHz log over an hour would reserve 13 GB for a landing that ends after a minute.
+        // A longer flight grows the buffer, up to [`MAX_LOG_SAMPLES`], where the run ends with its reason.
+        let nominal_s = (s.nominal_touchdown_s() + s.simulation.post_touchdown_s + 1.0)
+            .min(s.simulation.end_time_s);
+        let capacity = ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
         let stop_at_s = s.simulation.end_time_s;
         let mut sim = Sim {
             kind,
@@ -562,17 +588,39 @@ impl Sim {
         }
 
         if self.step.is_multiple_of(self.steps_per_log) {
+            if self.samples.len() >= MAX_LOG_SAMPLES {
+                let reason = format!(
+                    "the log reached its cap of {MAX_LOG_SAMPLES} samples at t = {t:.3} s \
+                     (simulation.log_rate_hz = {} Hz): lower the log rate or simulation.end_time_s",
+                    self.scenario.simulation.log_rate_hz
+                );
+                self.end(self.outcome.unwrap_or(Outcome::Timeout), Some(reason));
+                return;
+            }
             self.record(now);
         }
         if t >= self.stop_at_s - 1e-9 {
+            let mut reason = self.reason.take();
             let outcome = match (self.mode, self.outcome) {
-                (Mode::Approach, _) => Outcome::Timeout,
+                (Mode::Approach, _) => {
+                    reason = Some(format!(
+                        "no contact with the ship by simulation.end_time_s = {} s",
+                        self.scenario.simulation.end_time_s
+                    ));
+                    Outcome::Timeout
+                }
                 (Mode::Touchdown, Some(o)) => o,
                 (Mode::Touchdown, None) => Outcome::Landed,
             };
-            let outcome = if matches!(outcome, Outcome::Landed | Outcome::HardLanding)
-                && !self.gear_on_flight_deck(&now)
-            {
+            // A landing within the limits that has left the flight deck is a missed deck. A hard landing or a crash
+            // stays what the impact made it: a body that bounced off after a 50 m/s dive did not miss the deck.
+            let outcome = if outcome == Outcome::Landed && !self.gear_on_flight_deck(&now) {
+                let rel = self.deck_frame(t, self.gear_centre(&now));
+                reason = Some(format!(
+                    "the gear touched down on the flight deck but is off it at the end of the run \
+                     (bounced or slid off; gear {:.2} m along, {:.2} m across and {:.2} m above the target)",
+                    rel.x, rel.y, rel.z
+                ));
                 Outcome::MissedDeck
             } else {
                 outcome
@@ -580,7 +628,6 @@ impl Sim {
             if !self.step.is_multiple_of(self.steps_per_log) {
                 self.record(now);
             }
-            let reason = self.reason.take();
             self.end(outcome, reason);
         }
     }
@@ -635,14 +682,39 @@ impl Sim {
             deck_velocity_analytic_mps: deck_v_analytic,
         });
         self.touchdown_gear_deck_m = rel;
-        let outcome = if !contacts.gear_on_deck {
-            Outcome::MissedDeck
-        } else if sink > self.scenario.touchdown.max_sink_rate_mps {
-            Outcome::HardLanding
+        let limits = &self.scenario.touchdown;
+        let (outcome, reason) = if sink > limits.crash_sink_rate_mps {
+            (
+                Outcome::Crashed,
+                Some(format!(
+                    "the gear met the ship at t = {t:.3} s sinking at {sink:.2} m/s relative to the deck, beyond \
+                     touchdown.crash_sink_rate_mps = {} m/s (the gear's ultimate load)",
+                    limits.crash_sink_rate_mps
+                )),
+            )
+        } else if !contacts.gear_on_deck {
+            (
+                Outcome::MissedDeck,
+                Some(format!(
+                    "first contact at t = {t:.3} s was off the flight deck (gear {:.2} m along and {:.2} m across \
+                     from the target)",
+                    rel.x, rel.y
+                )),
+            )
+        } else if sink > limits.max_sink_rate_mps {
+            (
+                Outcome::HardLanding,
+                Some(format!(
+                    "the gear met the deck at t = {t:.3} s sinking at {sink:.2} m/s relative to it, beyond \
+                     touchdown.max_sink_rate_mps = {} m/s",
+                    limits.max_sink_rate_mps
+                )),
+            )
         } else {
-            Outcome::Landed
+            (Outcome::Landed, None)
         };
         self.outcome = Some(outcome);
+        self.reason = reason;
         self.mode = Mode::Touchdown;
         self.in_contact = true;
         self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;

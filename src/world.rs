@@ -135,6 +135,10 @@ impl World {
         // manifolds into clusters, no reuse of last step's manifolds.
         physics.integration_parameters.contact_clustering = false;
         physics.integration_parameters.contact_recycling = false;
+        // rapier clamps every body's speed to 400 m/s by default (a game engine's guard for CCD): a reference flown
+        // faster would be flown at 400 m/s without a word. The UAV's speed is the dynamics', and CCD sweeps the
+        // whole step, so the clamp is off.
+        physics.integration_parameters.normalized_max_linear_velocity = Real::MAX;
 
         let ship = physics.bodies.insert(
             RigidBodyBuilder::kinematic_position_based()
@@ -291,9 +295,6 @@ impl World {
     /// Classifies the contacts between the UAV and the ship.
     pub fn contacts(&self) -> ContactReport {
         let mut report = ContactReport::default();
-        if !self.contact_seen {
-            return report;
-        }
         let Some(pair) = self
             .physics
             .narrow_phase

@@ -50,6 +50,11 @@ pub trait Controller: Send {
     fn update(&mut self, input: &ControlInput) -> ControlOutput;
     /// The controller's name (`smc-dob`, `smc`, `pid`).
     fn name(&self) -> &'static str;
+    /// Trims the controller, before its first update, for steady flight against `disturbance_n`: the aerodynamic
+    /// force the vehicle has been flying against up to t = 0. A flight computer in steady flight has converged on it:
+    /// an observer starts from it as its estimate, an integrator from the state that cancels it. The default does
+    /// nothing (a law without such state meets the disturbance as it is).
+    fn trim(&mut self, _disturbance_n: DVec3) {}
 }
 
 /// Builds the controller of a kind for a vehicle of `mass_kg` under gravity `gravity_mps2`, updated every `dt_s`.

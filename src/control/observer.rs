@@ -18,10 +18,12 @@ pub struct DisturbanceObserver {
     gravity_force_n: DVec3,
     z: DVec3,
     last_velocity_mps: Option<DVec3>,
+    initial_estimate_n: DVec3,
 }
 
 impl DisturbanceObserver {
-    /// An observer of bandwidth `gain` (1/s) updated every `dt_s`, with a zero initial estimate.
+    /// An observer of bandwidth `gain` (1/s) updated every `dt_s`, with a zero initial estimate (see
+    /// [`DisturbanceObserver::set_initial_estimate`]).
     pub fn new(gain: f64, mass_kg: f64, gravity_force_n: DVec3, dt_s: f64) -> Self {
         let phi = (-gain * dt_s).exp();
         DisturbanceObserver {
@@ -32,7 +34,14 @@ impl DisturbanceObserver {
             gravity_force_n,
             z: DVec3::ZERO,
             last_velocity_mps: None,
+            initial_estimate_n: DVec3::ZERO,
         }
+    }
+
+    /// The estimate the first update returns (zero unless set): the disturbance of a trimmed start, on which an
+    /// observer that has run before t = 0 has converged. Call before the first update.
+    pub fn set_initial_estimate(&mut self, estimate_n: DVec3) {
+        self.initial_estimate_n = estimate_n;
     }
 
     /// The bandwidth L (1/s).
@@ -44,7 +53,7 @@ impl DisturbanceObserver {
     pub fn update(&mut self, velocity_mps: DVec3, applied_force_n: DVec3) -> DVec3 {
         let lm = self.lambda * self.mass_kg;
         match self.last_velocity_mps {
-            None => self.z = -lm * velocity_mps,
+            None => self.z = self.initial_estimate_n - lm * velocity_mps,
             Some(v_prev) => {
                 self.z = self.phi * self.z
                     - (1.0 - self.phi) * (lm * v_prev + applied_force_n + self.gravity_force_n);

@@ -65,6 +65,18 @@ impl Controller for PidController {
         }
     }
 
+    /// The integral that cancels `disturbance_n` at zero error: `m K_i ∫ = F_d` per axis (within the anti-windup
+    /// bound).
+    fn trim(&mut self, disturbance_n: DVec3) {
+        for i in 0..3 {
+            if self.ki_vel[i] > 0.0 {
+                let bound = self.integral_limit_mps2 / self.ki_vel[i];
+                self.integral[i] =
+                    (disturbance_n[i] / (self.mass_kg * self.ki_vel[i])).clamp(-bound, bound);
+            }
+        }
+    }
+
     fn name(&self) -> &'static str {
         "pid"
     }

@@ -56,6 +56,12 @@ impl Controller for SmcController {
         }
     }
 
+    fn trim(&mut self, disturbance_n: DVec3) {
+        if let Some(o) = self.observer.as_mut() {
+            o.set_initial_estimate(disturbance_n);
+        }
+    }
+
     fn name(&self) -> &'static str {
         if self.observer.is_some() {
             "smc-dob"
