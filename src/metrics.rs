@@ -4,8 +4,41 @@
 use crate::sim::{Outcome, Run, Sample};
 use serde::Serialize;
 
-/// A gust's window for metrics runs from its onset to this long after its decay ends (the response lags the gust).
+/// A gust's window for metrics runs from its onset to this long after its decay ends (the response lags the gust),
+/// but never past the next gust's onset (see [`gust_windows`]).
 pub const GUST_SETTLE_S: f64 = 2.0;
+
+/// One gust's metric window: what the summary's per-gust figures are taken over, and what the figures shade.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GustWindow {
+    /// The gust's label.
+    pub name: String,
+    /// Its onset.
+    pub start_s: f64,
+    /// The end of the window.
+    pub end_s: f64,
+}
+
+/// The gusts' metric windows: each from its onset to [`GUST_SETTLE_S`] after its decay ends, cut at the onset of the
+/// next gust to start, so that windows are disjoint and an error inside Gust 2 is never counted as Gust 1's.
+/// (Gusts with the same onset share their window.)
+pub fn gust_windows(gusts: &[crate::wind::OneMinusCosineGust]) -> Vec<GustWindow> {
+    gusts
+        .iter()
+        .map(|g| {
+            let next_onset = gusts
+                .iter()
+                .map(|h| h.start_s)
+                .filter(|&s| s > g.start_s)
+                .fold(f64::INFINITY, f64::min);
+            GustWindow {
+                name: g.name.clone(),
+                start_s: g.start_s,
+                end_s: (g.end_s() + GUST_SETTLE_S).min(next_onset),
+            }
+        })
+        .collect()
+}
 
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -81,12 +114,13 @@ pub struct GustSummary {
     pub name: String,
     /// Onset.
     pub start_s: f64,
-    /// End of the window (decay end + [`GUST_SETTLE_S`]).
+    /// End of the window (decay end + [`GUST_SETTLE_S`], or the next gust's onset if sooner).
     pub end_s: f64,
-    /// Maximum ‖e_p‖ in the window.
-    pub max_error_m: f64,
-    /// RMS ‖e_p‖ in the window.
-    pub rms_error_m: f64,
+    /// Maximum ‖e_p‖ over the approach's samples in the window; null when the approach never reached it (the
+    /// touchdown came before the gust).
+    pub max_error_m: Option<f64>,
+    /// RMS ‖e_p‖ in the window; null when the approach never reached it.
+    pub rms_error_m: Option<f64>,
 }
 
 /// Observer figures.
@@ -136,22 +170,21 @@ pub fn approach_samples(run: &Run) -> &[Sample] {
 pub fn summarize(run: &Run, seed: u64) -> Summary {
     let approach = approach_samples(run);
     let err = |s: &Sample| s.error_m.length();
-    let gusts = run
-        .gusts
-        .iter()
-        .map(|g| {
-            let end_s = g.end_s() + GUST_SETTLE_S;
+    let gusts = gust_windows(&run.gusts)
+        .into_iter()
+        .map(|w| {
             let window = || {
                 approach
                     .iter()
-                    .filter(move |s| s.t_s >= g.start_s && s.t_s <= end_s)
+                    .filter(|s| s.t_s >= w.start_s && s.t_s <= w.end_s)
             };
+            let reached = window().next().is_some();
             GustSummary {
-                name: g.name.clone(),
-                start_s: g.start_s,
-                end_s,
-                max_error_m: max(window().map(err)),
-                rms_error_m: rms(window().map(err)),
+                max_error_m: reached.then(|| max(window().map(err))),
+                rms_error_m: reached.then(|| rms(window().map(err))),
+                name: w.name,
+                start_s: w.start_s,
+                end_s: w.end_s,
             }
         })
         .collect();
@@ -246,7 +279,7 @@ pub fn comparison_table(summaries: &[Summary]) -> String {
             s.tracking.max_error_m
         ));
         for g in &s.tracking.gusts {
-            out.push_str(&format!(" {:.3} |", g.max_error_m));
+            out.push_str(&format!(" {} |", f(g.max_error_m, 3)));
         }
         out.push_str(&format!(
             " {} |\n",

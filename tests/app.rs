@@ -83,7 +83,9 @@ fn doubling_gust_1_roughly_doubles_the_plotted_error_it_causes() {
         "doubling Gust 1 scaled the error it causes by {ratio:.2} ({x1:.4} -> {x1_new:.4} m)"
     );
     // the plotted series is what the summary says (decimation keeps the peaks)
-    let summary_e1 = after.summary.tracking.gusts[0].max_error_m;
+    let summary_e1 = after.summary.tracking.gusts[0]
+        .max_error_m
+        .expect("the approach flies through Gust 1");
     assert!(
         (e1_new - summary_e1).abs() <= 0.02 * summary_e1 + 1e-3,
         "plotted {e1_new} vs summary {summary_e1}"

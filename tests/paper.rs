@@ -30,7 +30,7 @@ fn gust_max(s: &Summary) -> f64 {
     s.tracking
         .gusts
         .iter()
-        .map(|g| g.max_error_m)
+        .map(|g| g.max_error_m.expect("the approach flies through every gust"))
         .fold(0.0, f64::max)
 }
 

@@ -179,9 +179,9 @@ fn paper_report_writes_real_figures_and_the_runs_numbers() {
         assert_eq!(s.tracking.gusts.len(), 2);
         for g in &s.tracking.gusts {
             let c = format!("max error {} (m)", g.name);
-            assert_cell(&row[col(&c)], g.max_error_m, &what(&c));
+            assert_cell(&row[col(&c)], g.max_error_m.unwrap(), &what(&c));
             let c = format!("RMS error {} (m)", g.name);
-            assert_cell(&row[col(&c)], g.rms_error_m, &what(&c));
+            assert_cell(&row[col(&c)], g.rms_error_m.unwrap(), &what(&c));
         }
         let c = "observer RMS error (N)";
         match &s.observer {

@@ -75,10 +75,9 @@ impl RunView {
         let summary = metrics::summarize(&run, scenario.simulation.seed);
         let scene = Scene::from_run(scenario, &run);
         let plots = PlotData::of(&run, scenario.uav.max_control_force_n);
-        let gust_windows_s = run
-            .gusts
-            .iter()
-            .map(|g| (g.name.clone(), g.start_s, g.end_s()))
+        let gust_windows_s = metrics::gust_windows(&run.gusts)
+            .into_iter()
+            .map(|w| (w.name, w.start_s, w.end_s))
             .collect();
         Ok(RunView {
             scenario: scenario.clone(),

@@ -214,7 +214,7 @@ pub fn fly_run(base: &Scenario, kind: ControllerKind, campaign_seed: u64, id: us
                 .tracking
                 .gusts
                 .iter()
-                .map(|g| g.max_error_m)
+                .filter_map(|g| g.max_error_m)
                 .fold(f64::NAN, f64::max);
             let figures = vec![
                 f(|t| t.time_s),

@@ -55,11 +55,10 @@ pub fn render_all(
 }
 
 fn gust_windows(runs: &[ControllerRun]) -> Vec<Window> {
-    runs[0]
-        .run
-        .gusts
-        .iter()
-        .map(|g| Window::new(g.name.clone(), g.start_s, g.end_s()))
+    // the metric windows themselves, so that the shading is what the summary's per-gust figures are taken over
+    crate::metrics::gust_windows(&runs[0].run.gusts)
+        .into_iter()
+        .map(|w| Window::new(w.name, w.start_s, w.end_s))
         .collect()
 }
 

@@ -419,8 +419,8 @@ pub fn summary_row(s: &Summary) -> Vec<String> {
         format!("{:.3}", s.tracking.max_error_m),
     ];
     for g in &s.tracking.gusts {
-        row.push(format!("{:.3}", g.rms_error_m));
-        row.push(format!("{:.3}", g.max_error_m));
+        row.push(f(g.rms_error_m, 3));
+        row.push(f(g.max_error_m, 3));
     }
     row.push(f(s.observer.as_ref().map(|o| o.rms_error_n), 2));
     row.push(format!("{:.1}", s.control.max_force_n));
