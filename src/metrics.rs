@@ -128,7 +128,8 @@ pub struct GustSummary {
 pub struct ObserverSummary {
     /// RMS of ‖F_d − F̂_d‖.
     pub rms_error_n: f64,
-    /// Maximum of ‖F_d − F̂_d‖ (after the first 0.5 s of convergence from a zero estimate).
+    /// Maximum of ‖F_d − F̂_d‖ from t = 0.5 s (the window of the report's UUB check; the observer starts trimmed at
+    /// the drag of t = 0).
     pub max_error_n: f64,
     /// The observer's bandwidth L.
     pub gain_per_s: f64,

@@ -20,7 +20,9 @@ use std::path::{Path, PathBuf};
 
 pub use plots::PlotError;
 
-/// Observer convergence from its zero initial estimate: the estimation error before this time is left out of δ_d.
+/// The start of the UUB check's approach window. The observer starts trimmed (its estimate at the drag of t = 0), so
+/// nothing converges here any more; the window keeps its start so that the figures stay comparable with earlier
+/// reports.
 pub const OBSERVER_CONVERGENCE_S: f64 = 0.5;
 
 /// Why a report could not be made.
@@ -223,8 +225,8 @@ pub fn uub_blocks(uub: &[UubCheck]) -> Vec<Block> {
          ‖Δ‖/m with λ = λ_min(K_d): s is uniformly ultimately bounded by δ/(m λ), δ = sup ‖Δ‖. The paper's actuator \
          is ideal (F_a = F_c), so δ is the observer's estimation error δ_d = sup ‖F_d − F̂_d‖; here the propulsion \
          has a first-order lag, which adds F_a − F_c. The check measures both δ in each window (the approach from \
-         t = 0.5 s, after the observer's convergence from a zero estimate, to first contact; and each gust's window, \
-         onset to 2 s after its decay, with its own δ) and tests ‖s(t)‖ ≤ ‖s(t₀)‖e^{−λ(t−t₀)} + δ/(mλ)(1 − \
+         t = 0.5 s to first contact; and each gust's window, onset to 2 s after its decay or to the next gust's \
+         onset, with its own δ) and tests ‖s(t)‖ ≤ ‖s(t₀)‖e^{−λ(t−t₀)} + δ/(mλ)(1 − \
          e^{−λ(t−t₀)}) at every logged sample (the comparison-lemma envelope, which tends to the ultimate bound). s \
          is the controller's surface at its last update (500 Hz). For `smc`, F̂_d = 0: δ_d is the largest drag force."
             .into(),
@@ -552,7 +554,7 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
     });
     let mut notes = String::from(
         "Tracking error is ‖p − p_d‖ of the centre of mass over the approach, until first contact; a gust's window \
-         runs from its onset to 2 s after its decay. Touchdown error is the gear centre's distance from the target in \
+         runs from its onset to 2 s after its decay, or to the next gust's onset if that comes first. Touchdown error is the gear centre's distance from the target in \
          the deck plane; sink rate and relative speed are the gear's relative to the deck just before contact.",
     );
     let by = |k: ControllerKind| runs.iter().find(|r| r.run.controller == k);
