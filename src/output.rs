@@ -6,6 +6,8 @@ use crate::sim::Sample;
 use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Why an output could not be written.
 #[derive(Debug, thiserror::Error)]
@@ -28,7 +30,130 @@ pub enum OutputError {
     },
 }
 
-/// Makes the output folder (and its parents) and checks it can be written.
+/// Writes `text` to standard error, ignoring any failure (a closed or full stderr must not end the program).
+pub fn stderr_line(text: &str) {
+    use std::io::Write as _;
+    let mut e = io::stderr().lock();
+    let _ = e.write_all(text.as_bytes());
+    let _ = e.write_all(b"\n");
+    let _ = e.flush();
+}
+
+/// Paths removed if the program is stopped by a signal (SIGINT, SIGTERM, SIGHUP) before they are complete.
+static ON_SIGNAL_REMOVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Set once the signal cleanup has begun: no temporary file is renamed into place after it.
+static TERMINATING: AtomicBool = AtomicBool::new(false);
+
+fn remove_path(p: &Path) {
+    match std::fs::symlink_metadata(p) {
+        Ok(m) if m.is_dir() => {
+            // a writer may still be adding files while it is removed: a few tries
+            for _ in 0..5 {
+                if std::fs::remove_dir_all(p).is_ok() || !p.exists() {
+                    break;
+                }
+            }
+        }
+        Ok(_) => {
+            let _ = std::fs::remove_file(p);
+        }
+        Err(_) => {}
+    }
+}
+
+/// While alive, `path` (a temporary file or folder, or an output folder this process made) is removed if the
+/// program is stopped by a signal; see [`cleanup_on_signal`].
+#[must_use = "the path is unregistered when the guard is dropped"]
+#[derive(Debug)]
+pub struct RemoveOnSignal(PathBuf);
+
+impl RemoveOnSignal {
+    /// Registers `path`.
+    pub fn new(path: &Path) -> RemoveOnSignal {
+        if let Ok(mut v) = ON_SIGNAL_REMOVE.lock() {
+            v.push(path.to_path_buf());
+        }
+        RemoveOnSignal(path.to_path_buf())
+    }
+}
+
+impl Drop for RemoveOnSignal {
+    fn drop(&mut self) {
+        if let Ok(mut v) = ON_SIGNAL_REMOVE.lock()
+            && let Some(i) = v.iter().rposition(|p| *p == self.0)
+        {
+            v.remove(i);
+        }
+    }
+}
+
+/// Removes every registered path (newest first) and keeps any temporary file from being renamed into place
+/// afterwards. For the signal handler: call it, then exit. Never returns the registry's lock, so that no other
+/// thread completes an output while the program ends.
+pub fn cleanup_on_signal() {
+    TERMINATING.store(true, Ordering::SeqCst);
+    let guard = match ON_SIGNAL_REMOVE.lock() {
+        Ok(g) => g,
+        Err(p) => p.into_inner(),
+    };
+    for p in guard.iter().rev() {
+        remove_path(p);
+    }
+    std::mem::forget(guard);
+}
+
+/// Renames `from` to `to`, unless the program is ending on a signal (then `from` is removed and an error returned).
+pub fn rename_into_place(from: &Path, to: &Path) -> io::Result<()> {
+    let _lock = ON_SIGNAL_REMOVE.lock();
+    if TERMINATING.load(Ordering::SeqCst) {
+        remove_path(from);
+        return Err(io::Error::new(io::ErrorKind::Interrupted, "stopped by a signal"));
+    }
+    std::fs::rename(from, to)
+}
+
+/// Whether process `pid` is alive; `None` where that cannot be told (no `/proc`).
+fn pid_alive(pid: u32) -> Option<bool> {
+    if !Path::new("/proc/self").exists() {
+        return None;
+    }
+    Some(Path::new(&format!("/proc/{pid}")).exists())
+}
+
+/// The process id in a temporary name of this program (`.NAME.PID.tmp`), if it is one.
+pub fn temp_name_pid(name: &str) -> Option<u32> {
+    let inner = name.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let (stem, pid) = inner.rsplit_once('.')?;
+    if stem.is_empty() || pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok()
+}
+
+/// Removes the temporary files and folders (`.NAME.PID.tmp`) that a killed run of this program left in `dir`: those
+/// whose process is no longer alive. Returns what it removed.
+pub fn sweep_stale_temporaries(dir: &Path) -> Vec<PathBuf> {
+    let mut removed = Vec::new();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return removed;
+    };
+    let me = std::process::id();
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name.to_str().and_then(temp_name_pid) else {
+            continue;
+        };
+        if pid != me && pid_alive(pid) == Some(false) {
+            let p = e.path();
+            remove_path(&p);
+            removed.push(p);
+        }
+    }
+    removed
+}
+
+/// Makes the output folder (and its parents) and checks it can be written; removes the temporaries that killed
+/// runs left there.
 pub fn prepare_dir(dir: &Path) -> Result<(), OutputError> {
     std::fs::create_dir_all(dir).map_err(|source| OutputError::Folder {
         path: dir.to_path_buf(),
@@ -40,17 +165,64 @@ pub fn prepare_dir(dir: &Path) -> Result<(), OutputError> {
         source,
     })?;
     let _ = std::fs::remove_file(&probe);
+    sweep_stale_temporaries(dir);
     Ok(())
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
+/// An output folder being written: made by [`OutDir::create`], removed again on drop (an error) or on a signal if
+/// this process made it, unless [`OutDir::keep`] was called. A folder that existed before is never removed.
+#[derive(Debug)]
+pub struct OutDir {
+    /// The topmost folder this process made (the folder itself or a parent), if any.
+    created: Option<PathBuf>,
+    _signal: Option<RemoveOnSignal>,
+}
+
+impl OutDir {
+    /// Makes `dir` (see [`prepare_dir`]), remembering whether it (or which parent) is new.
+    pub fn create(dir: &Path) -> Result<OutDir, OutputError> {
+        let top = dir
+            .ancestors()
+            .take_while(|a| !a.as_os_str().is_empty() && std::fs::symlink_metadata(a).is_err())
+            .last()
+            .map(Path::to_path_buf);
+        let guard = OutDir {
+            _signal: top.as_deref().map(RemoveOnSignal::new),
+            created: top,
+        };
+        prepare_dir(dir)?;
+        Ok(guard)
+    }
+
+    /// Whether this process made the folder.
+    pub fn is_new(&self) -> bool {
+        self.created.is_some()
+    }
+
+    /// The outputs are complete: keep the folder.
+    pub fn keep(mut self) {
+        self.created = None;
+    }
+}
+
+impl Drop for OutDir {
+    fn drop(&mut self) {
+        if let Some(top) = self.created.take() {
+            remove_path(&top);
+        }
+    }
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder, then a rename. A signal while it is
+/// written removes the temporary file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let file_name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    let _signal = RemoveOnSignal::new(&tmp);
+    let result = std::fs::write(&tmp, bytes).and_then(|_| rename_into_place(&tmp, path));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
