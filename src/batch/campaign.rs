@@ -2,11 +2,19 @@
 //! interrupted campaign keeps its work, `--resume`, shards and their merge, and the files of a result.
 //!
 //! Files of a result folder: `campaign.json` (what it is), `runs.csv` (one row per run, sorted by id),
-//! `aggregate.json`, `dispersion.png`. While a campaign runs, finished rows are appended to `runs.journal.csv`; on an
-//! interrupt the rows so far are written to `runs.csv` and the folder can be resumed.
+//! `aggregate.json`, `dispersion.png`. While a campaign runs, the folder is locked (`.shipland.lock`, an exclusive
+//! lock a second campaign into the same folder is refused on) and finished rows are appended to `runs.journal.csv`,
+//! one complete line per run, flushed as it comes; the journal is never truncated, only replaced whole (temporary
+//! file and rename). On an interrupt the rows so far are written to `runs.csv` and the folder can be resumed; after
+//! a kill the journal keeps them. A resume takes the union of `runs.csv` and the journal; a damaged journal (cut-off
+//! or unreadable lines, no header, emptied) loses only its damaged lines, with a warning, and those runs are flown
+//! again.
 
-use super::{Aggregate, Campaign, RunRow, aggregate, fly_run, parse_rows, rows_csv};
-use crate::output::{self, OutputError};
+use super::{
+    Aggregate, Campaign, RunRow, aggregate, check_header, fly_run, parse_line, parse_rows_numbered,
+    rows_csv,
+};
+use crate::output::{self, OutDir, OutputError, stderr_line};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::ship::ShipGeometry;
 use rayon::prelude::*;
@@ -16,18 +24,53 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
+/// The journal's file name in a result folder.
+pub const JOURNAL: &str = "runs.journal.csv";
+/// The lock file's name in a result folder.
+pub const LOCK: &str = ".shipland.lock";
+
 /// Why a campaign could not run or be merged.
 #[derive(Debug, thiserror::Error)]
 pub enum BatchError {
     /// Writing a file failed.
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// A file of a result folder is missing or malformed.
+    /// A file of a result folder is missing or malformed, or the request is not valid.
     #[error("{0}")]
     Invalid(String),
     /// `runs.csv` could not be read.
     #[error(transparent)]
     Csv(#[from] super::CsvError),
+    /// Another campaign holds the folder's lock.
+    #[error(
+        "another campaign{} is writing to {}: wait for it to end, or use another --out folder",
+        pid.as_ref().map_or(String::new(), |p| format!(" (process {p})")),
+        dir.display()
+    )]
+    Busy {
+        /// The folder.
+        dir: PathBuf,
+        /// The other campaign's process id, as its lock file says.
+        pid: Option<String>,
+    },
+    /// Appending to the journal failed: the campaign stopped.
+    #[error(
+        "cannot append to the journal {}: {source}; the campaign stopped after {done} of {total} runs ({kept}); \
+         complete it with the same command and --resume once the problem is fixed",
+        path.display()
+    )]
+    Journal {
+        /// The journal.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+        /// Runs finished.
+        done: usize,
+        /// Runs of this campaign (or shard).
+        total: usize,
+        /// Where the finished rows are.
+        kept: String,
+    },
 }
 
 /// What to run.
@@ -40,7 +83,7 @@ pub struct Options<'a> {
     pub runs: usize,
     /// Campaign seed.
     pub seed: u64,
-    /// Worker threads.
+    /// Worker threads asked for (at most [`max_threads`] and the runs to fly are used).
     pub threads: usize,
     /// `Some([k, m])` for shard k of m.
     pub shard: Option<[usize; 2]>,
@@ -62,6 +105,110 @@ pub struct Outcome {
     pub interrupted: bool,
     /// The aggregate, when complete.
     pub aggregate: Option<Aggregate>,
+    /// Worker threads used.
+    pub threads: usize,
+}
+
+/// The most worker threads a campaign uses: 4 × the cores, at most 256 (more only add memory and switching).
+pub fn max_threads() -> usize {
+    (4 * std::thread::available_parallelism().map_or(1, |n| n.get())).clamp(1, 256)
+}
+
+/// An exclusive lock on a result folder, held while a campaign writes there; the lock file is removed on drop.
+struct FolderLock {
+    path: PathBuf,
+    _file: std::fs::File,
+}
+
+impl FolderLock {
+    fn acquire(dir: &Path) -> Result<FolderLock, BatchError> {
+        let path = dir.join(LOCK);
+        let io_err = |source| {
+            BatchError::Output(OutputError::File {
+                path: path.clone(),
+                source,
+            })
+        };
+        loop {
+            let mut file = std::fs::OpenOptions::new()
+                .create(true)
+                .truncate(false)
+                .read(true)
+                .write(true)
+                .open(&path)
+                .map_err(io_err)?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    let pid = std::fs::read_to_string(&path)
+                        .ok()
+                        .map(|s| s.trim().to_string())
+                        .filter(|s| !s.is_empty());
+                    return Err(BatchError::Busy {
+                        dir: dir.to_path_buf(),
+                        pid,
+                    });
+                }
+                Err(std::fs::TryLockError::Error(e)) => return Err(io_err(e)),
+            }
+            // the previous holder removes the file as it ends: make sure the locked file is still the one there
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::MetadataExt as _;
+                let same = match (file.metadata(), std::fs::metadata(&path)) {
+                    (Ok(a), Ok(b)) => a.ino() == b.ino() && a.dev() == b.dev(),
+                    _ => false,
+                };
+                if !same {
+                    continue;
+                }
+            }
+            let _ = file.set_len(0);
+            let _ = file.write_all(format!("{}\n", std::process::id()).as_bytes());
+            return Ok(FolderLock { path, _file: file });
+        }
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        // removed while still locked, so that no one locks a file about to disappear
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// The journal: one complete line per finished run, appended and flushed as it comes.
+struct Journal {
+    path: PathBuf,
+    file: std::fs::File,
+}
+
+impl Journal {
+    /// Replaces the journal with `header` and `rows` (temporary file and rename), then opens it for appending.
+    fn start(path: &Path, gusts: usize, rows: &BTreeMap<usize, RunRow>) -> Result<Journal, BatchError> {
+        let mut text = super::csv_header(gusts);
+        text.push('\n');
+        for r in rows.values() {
+            text.push_str(&super::csv_line(r));
+        }
+        output::write_atomic(path, text.as_bytes())?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|source| OutputError::File {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        Ok(Journal {
+            path: path.to_path_buf(),
+            file,
+        })
+    }
+
+    fn append(&mut self, row: &RunRow) -> std::io::Result<()> {
+        self.file.write_all(super::csv_line(row).as_bytes())?;
+        self.file.flush()
+    }
 }
 
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, BatchError> {
@@ -70,14 +217,112 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, BatchErro
     serde_json::from_str(&text).map_err(|e| BatchError::Invalid(format!("{}: {e}", path.display())))
 }
 
-fn read_rows_if_present(path: &Path, gusts: usize) -> Result<Vec<RunRow>, BatchError> {
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok(parse_rows(&text, gusts, &path.display().to_string())?),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
-        Err(e) => Err(BatchError::Invalid(format!(
-            "cannot read {}: {e}",
-            path.display()
-        ))),
+/// Reads a folder's `campaign.json` and checks its numbers.
+fn read_campaign(dir: &Path) -> Result<(Campaign, PathBuf), BatchError> {
+    let path = dir.join("campaign.json");
+    let c: Campaign = read_json(&path)?;
+    c.check()
+        .map_err(|e| BatchError::Invalid(format!("{}: {e}", path.display())))?;
+    Ok((c, path))
+}
+
+/// Reads the rows of a `runs.csv` written by a campaign (atomically, so any problem is an error): each must belong
+/// to `campaign` (see [`Campaign::check_row`]). A missing file gives no rows when `optional`.
+fn read_rows_checked(
+    path: &Path,
+    gusts: usize,
+    campaign: &Campaign,
+    optional: bool,
+) -> Result<Vec<RunRow>, BatchError> {
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if optional && e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => {
+            return Err(BatchError::Invalid(format!(
+                "cannot read {}: {e}",
+                path.display()
+            )));
+        }
+    };
+    let file = path.display().to_string();
+    let mut rows = Vec::new();
+    for (line, r) in parse_rows_numbered(&text, gusts, &file)? {
+        campaign.check_row(&r).map_err(|message| super::CsvError {
+            file: file.clone(),
+            line,
+            message,
+        })?;
+        rows.push(r);
+    }
+    Ok(rows)
+}
+
+/// Reads a journal, keeping every complete line that parses and belongs to `campaign`; what is damaged (a missing
+/// or wrong header, a cut-off last line, a line that does not parse) is reported in the returned warnings.
+fn read_journal(path: &Path, gusts: usize, campaign: &Campaign) -> (Vec<RunRow>, Vec<String>) {
+    let bytes = match std::fs::read(path) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return (Vec::new(), Vec::new()),
+        Err(e) => {
+            return (
+                Vec::new(),
+                vec![format!(
+                    "cannot read {}: {e}; the runs it held are flown again",
+                    path.display()
+                )],
+            );
+        }
+    };
+    let text = String::from_utf8_lossy(&bytes);
+    let name = path.display();
+    let mut lines = text.split_inclusive('\n');
+    let Some(header) = lines.next() else {
+        return (
+            Vec::new(),
+            vec![format!(
+                "{name} is empty; the runs it held (if any) are flown again"
+            )],
+        );
+    };
+    if !header.ends_with('\n') || check_header(header, gusts).is_err() {
+        let n = text.split_inclusive('\n').count();
+        return (
+            Vec::new(),
+            vec![format!(
+                "{name} has no valid header line; its {n} line(s) are dropped and those runs flown again"
+            )],
+        );
+    }
+    let mut rows = Vec::new();
+    let mut warnings = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let n = i + 2;
+        if !line.ends_with('\n') {
+            warnings.push(format!(
+                "{name}, line {n}: a cut-off last line is dropped (that run is flown again)"
+            ));
+            break;
+        }
+        match parse_line(line, gusts).and_then(|r| campaign.check_row(&r).map(|_| r)) {
+            Ok(r) => rows.push(r),
+            Err(e) => warnings.push(format!(
+                "{name}, line {n}: {e}; the line is dropped (that run is flown again)"
+            )),
+        }
+    }
+    (rows, warnings)
+}
+
+fn print_warnings(warnings: &[String]) {
+    const SHOWN: usize = 5;
+    for w in warnings.iter().take(SHOWN) {
+        stderr_line(&format!("warning: {w}"));
+    }
+    if warnings.len() > SHOWN {
+        stderr_line(&format!(
+            "warning: and {} more damaged journal lines",
+            warnings.len() - SHOWN
+        ));
     }
 }
 
@@ -129,12 +374,33 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
         shard: opts.shard,
         scenario_toml: opts.scenario.to_toml_string(),
     };
-    output::prepare_dir(opts.out)?;
-    let journal_path = opts.out.join("runs.journal.csv");
+    campaign.check().map_err(|e| {
+        BatchError::Invalid(format!(
+            "--runs {} --shard {}: {e}",
+            opts.runs,
+            opts.shard.map_or("-".into(), |[k, m]| format!("{k}/{m}"))
+        ))
+    })?;
+    if opts.threads == 0 {
+        return Err(BatchError::Invalid(
+            "--threads 0: must be at least 1".into(),
+        ));
+    }
+    super::check_dispersion(opts.scenario).map_err(BatchError::Invalid)?;
+    let campaign_path = opts.out.join("campaign.json");
+    if opts.resume && !campaign_path.is_file() {
+        return Err(BatchError::Invalid(format!(
+            "--resume: {} holds no campaign.json, so there is no campaign to resume there: start one without \
+             --resume",
+            opts.out.display()
+        )));
+    }
+    let dir = OutDir::create(opts.out)?;
+    let _lock = FolderLock::acquire(opts.out)?;
+    let journal_path = opts.out.join(JOURNAL);
     let mut done: BTreeMap<usize, RunRow> = BTreeMap::new();
     if opts.resume {
-        let path = opts.out.join("campaign.json");
-        let old: Campaign = read_json(&path)?;
+        let (old, path) = read_campaign(opts.out)?;
         if old != campaign {
             return Err(BatchError::Invalid(format!(
                 "{} describes another campaign (runs {}, seed {}, controller {}, shard {:?}, or another scenario): \
@@ -146,37 +412,40 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
                 old.shard
             )));
         }
-        for r in read_rows_if_present(&opts.out.join("runs.csv"), gusts)?
-            .into_iter()
-            .chain(read_rows_if_present(&journal_path, gusts)?)
-        {
-            if campaign.ids().contains(&r.id) {
-                done.insert(r.id, r);
-            }
+        for r in read_rows_checked(&opts.out.join("runs.csv"), gusts, &campaign, true)? {
+            done.insert(r.id, r);
+        }
+        let (rows, warnings) = read_journal(&journal_path, gusts, &campaign);
+        print_warnings(&warnings);
+        for r in rows {
+            done.insert(r.id, r);
+        }
+    } else if let Ok(text) = std::fs::read_to_string(&journal_path) {
+        let lines = text.lines().count().saturating_sub(1);
+        if lines > 0 {
+            stderr_line(&format!(
+                "note: {} held {lines} rows of an unfinished campaign; starting afresh without them (--resume \
+                 keeps them)",
+                journal_path.display()
+            ));
         }
     }
     write_campaign(opts.out, &campaign)?;
     let todo: Vec<usize> = campaign.ids().filter(|i| !done.contains_key(i)).collect();
 
     // the journal: every finished row, appended as it comes, so that even a killed process leaves its work
-    let mut journal = std::fs::File::create(&journal_path).map_err(|source| OutputError::File {
-        path: journal_path.clone(),
-        source,
-    })?;
-    let mut head = super::csv_header(gusts);
-    head.push('\n');
-    for r in done.values() {
-        head.push_str(&super::csv_line(r));
-    }
-    journal
-        .write_all(head.as_bytes())
-        .map_err(|source| OutputError::File {
-            path: journal_path.clone(),
-            source,
-        })?;
-    let journal = Mutex::new(journal);
+    let journal = Mutex::new(Journal::start(&journal_path, gusts, &done)?);
+    dir.keep();
 
     let total = todo.len();
+    let threads = opts.threads.min(max_threads()).min(total.max(1));
+    if opts.threads > max_threads() {
+        stderr_line(&format!(
+            "note: --threads {} is more than {} (4 x this machine's cores, at most 256): using {threads}",
+            opts.threads,
+            max_threads()
+        ));
+    }
     let finished = AtomicUsize::new(0);
     let bar = (opts.progress && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
@@ -191,26 +460,33 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
     });
     let step = (total / 10).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads)
+        .num_threads(threads)
         .build()
-        .map_err(|e| {
-            BatchError::Invalid(format!("cannot start {} worker threads: {e}", opts.threads))
-        })?;
+        .map_err(|e| BatchError::Invalid(format!("cannot start {threads} worker threads: {e}")))?;
+    let failure: Mutex<Option<std::io::Error>> = Mutex::new(None);
+    let stop = AtomicBool::new(false);
     let new_rows: Vec<Option<RunRow>> = pool.install(|| {
         todo.par_iter()
             .map(|&id| {
-                if opts.interrupt.load(Ordering::Relaxed) {
+                if opts.interrupt.load(Ordering::Relaxed) || stop.load(Ordering::Relaxed) {
                     return None;
                 }
                 let row = fly_run(opts.scenario, opts.controller, opts.seed, id);
-                if let Ok(mut j) = journal.lock() {
-                    let _ = j.write_all(super::csv_line(&row).as_bytes());
+                let written = match journal.lock() {
+                    Ok(mut j) => j.append(&row),
+                    Err(_) => Err(std::io::Error::other("the journal's lock is poisoned")),
+                };
+                if let Err(e) = written {
+                    stop.store(true, Ordering::Relaxed);
+                    if let Ok(mut f) = failure.lock() {
+                        f.get_or_insert(e);
+                    }
                 }
                 let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
                 match &bar {
                     Some(b) => b.inc(1),
                     None if opts.progress && (n.is_multiple_of(step) || n == total) => {
-                        eprintln!("{n}/{total} landings done")
+                        stderr_line(&format!("{n}/{total} landings done"))
                     }
                     None => {}
                 }
@@ -225,26 +501,44 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
         done.insert(r.id, r);
     }
     let rows: Vec<RunRow> = done.into_values().collect();
+    let runs_csv = opts.out.join("runs.csv");
+    let failure = failure.into_inner().ok().flatten();
+    if let Some(source) = failure {
+        // keep what was written: the journal's complete lines, and all the rows so far in runs.csv if it can be
+        // written
+        let path = journal.into_inner().map_or(journal_path.clone(), |j| j.path);
+        let kept = match output::write_atomic(&runs_csv, rows_csv(&rows, gusts).as_bytes()) {
+            Ok(()) => format!("their rows are in {}", runs_csv.display()),
+            Err(e) => format!("{e}; the journal keeps the rows it could write"),
+        };
+        return Err(BatchError::Journal {
+            path,
+            source,
+            done: rows.len(),
+            total: campaign.ids().len(),
+            kept,
+        });
+    }
     let interrupted = rows.len() < campaign.ids().len();
     let aggregate = if interrupted {
-        output::write_atomic(
-            &opts.out.join("runs.csv"),
-            rows_csv(&rows, gusts).as_bytes(),
-        )?;
+        output::write_atomic(&runs_csv, rows_csv(&rows, gusts).as_bytes())?;
         None
     } else {
         Some(write_result(opts.out, &campaign, opts.scenario, &rows)?)
     };
+    // every row is in runs.csv now
     drop(journal);
     let _ = std::fs::remove_file(&journal_path);
     Ok(Outcome {
         rows,
         interrupted,
         aggregate,
+        threads,
     })
 }
 
-/// Merges shard folders into one result in `out`, identical to the unsharded campaign's.
+/// Merges shard folders into one result in `out`, identical to the unsharded campaign's. Every row must belong to
+/// its shard (run id in the shard's range, its seed, a known outcome); a problem names the file and line.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
     if dirs.is_empty() {
         return Err(BatchError::Invalid(
@@ -254,8 +548,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
     let mut base: Option<(Campaign, Scenario)> = None;
     let mut rows: BTreeMap<usize, RunRow> = BTreeMap::new();
     for d in dirs {
-        let path = d.join("campaign.json");
-        let c: Campaign = read_json(&path)?;
+        let (c, path) = read_campaign(d)?;
         let scenario = Scenario::from_toml_str(
             &c.scenario_toml,
             &format!("{} (scenario_toml)", path.display()),
@@ -272,9 +565,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
             )));
         }
         let csv = d.join("runs.csv");
-        let text = std::fs::read_to_string(&csv)
-            .map_err(|e| BatchError::Invalid(format!("cannot read {}: {e}", csv.display())))?;
-        for r in parse_rows(&text, scenario.wind.gusts.len(), &csv.display().to_string())? {
+        for r in read_rows_checked(&csv, scenario.wind.gusts.len(), &c, false)? {
             if let Some(prev) = rows.insert(r.id, r) {
                 return Err(BatchError::Invalid(format!(
                     "run {} appears in more than one shard ({})",
@@ -299,18 +590,26 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
         )));
     }
     campaign.shard = None;
-    output::prepare_dir(out)?;
+    let dir = OutDir::create(out)?;
     let rows: Vec<RunRow> = rows.into_values().collect();
-    write_result(out, &campaign, &scenario, &rows)
+    let agg = write_result(out, &campaign, &scenario, &rows)?;
+    dir.keep();
+    Ok(agg)
 }
 
 /// Reads a result folder's campaign and the scenario of run `id`, for an exact replay.
 pub fn replay_scenario(dir: &Path, id: usize) -> Result<(Campaign, Scenario, u64), BatchError> {
-    let path = dir.join("campaign.json");
-    let c: Campaign = read_json(&path)?;
+    let c: Campaign = read_json(&dir.join("campaign.json"))?;
+    if c.runs == 0 {
+        return Err(BatchError::Invalid(format!(
+            "--run {id}: the campaign in {} has no runs (its campaign.json says runs 0): there is nothing to replay",
+            dir.display()
+        )));
+    }
+    let (c, path) = read_campaign(dir)?;
     if id >= c.runs {
         return Err(BatchError::Invalid(format!(
-            "--run {id}: the campaign in {} has runs 0 to {}",
+            "--run {id}: the campaign in {} has runs 0 to {} (--run takes one of them)",
             dir.display(),
             c.runs - 1
         )));

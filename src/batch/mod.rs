@@ -11,7 +11,7 @@ pub mod plot;
 
 use crate::metrics;
 use crate::rng::Rng;
-use crate::scenario::{ControllerKind, Scenario};
+use crate::scenario::{ControllerKind, Dist, FieldError, Scenario};
 use crate::sim::{self, Outcome};
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
@@ -51,14 +51,94 @@ pub struct Campaign {
     pub scenario_toml: String,
 }
 
+/// The most runs one campaign may have: every row of a campaign is held in memory (about 0.5 kB each, so 5 GB at
+/// this cap) while its result, or a merge of its shards, is written.
+pub const MAX_RUNS: usize = 10_000_000;
+
 impl Campaign {
-    /// The run ids of this part: shard k of m takes `[(k−1)·N/m, k·N/m)`.
+    /// The run ids of this part: shard k of m takes `[⌊(k−1)·N/m⌋, ⌊k·N/m⌋)` (computed without overflow).
     pub fn ids(&self) -> std::ops::Range<usize> {
         match self.shard {
             None => 0..self.runs,
-            Some([k, m]) => ((k - 1) * self.runs / m)..(k * self.runs / m),
+            Some([k, m]) if k >= 1 && k <= m => {
+                let at = |j: usize| (j as u128 * self.runs as u128 / m as u128) as usize;
+                at(k - 1)..at(k)
+            }
+            Some(_) => 0..0,
         }
     }
+
+    /// Checks the numbers of a campaign (as given on the command line or read back from `campaign.json`): runs in
+    /// 1 to [`MAX_RUNS`], a shard K/M with 1 ≤ K ≤ M ≤ runs.
+    pub fn check(&self) -> Result<(), String> {
+        if self.runs == 0 || self.runs > MAX_RUNS {
+            return Err(format!(
+                "runs {}: must be in 1 to {MAX_RUNS} (a campaign holds all its rows in memory; split a larger study \
+                 into campaigns with different seeds)",
+                self.runs
+            ));
+        }
+        if let Some([k, m]) = self.shard {
+            if k == 0 || m == 0 || k > m {
+                return Err(format!("shard {k}/{m}: must be K/M with 1 <= K <= M"));
+            }
+            if m > self.runs {
+                return Err(format!(
+                    "shard {k}/{m}: more shards than runs ({})",
+                    self.runs
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that a row read back from a file belongs to this campaign (or shard): its run id is one of
+    /// [`Campaign::ids`], its seed is that run's seed, and its outcome is a known one (see [`outcome_names`]).
+    pub fn check_row(&self, row: &RunRow) -> Result<(), String> {
+        let ids = self.ids();
+        if !ids.contains(&row.id) {
+            let part = if self.shard.is_some() {
+                "this shard"
+            } else {
+                "this campaign"
+            };
+            return Err(if ids.is_empty() {
+                format!("run id {}: {part} has no runs", row.id)
+            } else {
+                format!(
+                    "run id {} is outside {part}'s runs {} to {}",
+                    row.id,
+                    ids.start,
+                    ids.end - 1
+                )
+            });
+        }
+        let seed = run_seed(self.seed, row.id);
+        if row.seed != seed {
+            return Err(format!(
+                "seed {} is not the seed of run {} of a campaign with seed {} (that is {seed})",
+                row.seed, row.id, self.seed
+            ));
+        }
+        let names = outcome_names();
+        if !names.iter().any(|n| *n == row.outcome) {
+            return Err(format!(
+                "unknown outcome `{}`: must be one of {}",
+                row.outcome,
+                names.join(", ")
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The outcome names a row may have: those of [`sim::Outcome::ALL`] and [`PANICKED`].
+pub fn outcome_names() -> Vec<&'static str> {
+    Outcome::ALL
+        .iter()
+        .map(|o| o.name())
+        .chain([PANICKED])
+        .collect()
 }
 
 /// The seed of run `id` of a campaign with seed `campaign_seed`.
@@ -99,19 +179,28 @@ pub fn param_columns(gusts: usize) -> Vec<String> {
 /// Draws run `id`'s scenario from the base scenario's dispersion; returns it with its sampled parameters (in the
 /// order of [`param_columns`]).
 pub fn sample_scenario(base: &Scenario, run_seed: u64) -> (Scenario, Vec<f64>) {
+    let mut rng = Rng::derive(run_seed, 0);
+    apply_dispersion(base, run_seed, |_, dist, neutral| {
+        dist.map_or(neutral, |d| d.sample(&mut rng))
+    })
+}
+
+/// The draws of [`sample_scenario`] applied to the base scenario, in their fixed order: `value(key, dist, neutral)`
+/// gives each drawn value of the `[dispersion]` key `key` (`neutral` where it is not dispersed).
+fn apply_dispersion(
+    base: &Scenario,
+    run_seed: u64,
+    mut value: impl FnMut(&'static str, Option<Dist>, f64) -> f64,
+) -> (Scenario, Vec<f64>) {
     let mut s = base.clone();
     s.simulation.seed = run_seed;
-    let mut rng = Rng::derive(run_seed, 0);
     let d = base.dispersion.clone().unwrap_or_default();
-    let mut draw = |dist: Option<crate::scenario::Dist>, neutral: f64| {
-        dist.map_or(neutral, |d| d.sample(&mut rng))
-    };
     let mut params = Vec::new();
     for g in &mut s.wind.gusts {
-        let onset = draw(d.gust_onset_offset_s, 0.0);
-        let scale = draw(d.gust_peak_scale, 1.0);
-        let turn = draw(d.gust_direction_offset_deg, 0.0);
-        let dur = draw(d.gust_duration_scale, 1.0);
+        let onset = value("gust_onset_offset_s", d.gust_onset_offset_s, 0.0);
+        let scale = value("gust_peak_scale", d.gust_peak_scale, 1.0);
+        let turn = value("gust_direction_offset_deg", d.gust_direction_offset_deg, 0.0);
+        let dur = value("gust_duration_scale", d.gust_duration_scale, 1.0);
         g.start_s = (g.start_s + onset).max(0.0);
         let peak =
             DQuat::from_rotation_z(turn.to_radians()) * DVec3::from_array(g.peak_mps) * scale;
@@ -127,10 +216,10 @@ pub fn sample_scenario(base: &Scenario, run_seed: u64) -> (Scenario, Vec<f64>) {
             g.rise_s + g.hold_s + g.decay_s,
         ]);
     }
-    s.wind.steady_mps[0] += draw(d.steady_wind_offset_mps, 0.0);
-    s.wind.steady_mps[1] += draw(d.steady_wind_offset_mps, 0.0);
-    let amp = draw(d.ship_amplitude_scale, 1.0);
-    let phase = draw(d.ship_phase_offset_deg, 0.0);
+    s.wind.steady_mps[0] += value("steady_wind_offset_mps", d.steady_wind_offset_mps, 0.0);
+    s.wind.steady_mps[1] += value("steady_wind_offset_mps", d.steady_wind_offset_mps, 0.0);
+    let amp = value("ship_amplitude_scale", d.ship_amplitude_scale, 1.0);
+    let phase = value("ship_phase_offset_deg", d.ship_phase_offset_deg, 0.0);
     for h in &mut s.ship.motion.heave {
         h.amplitude_m *= amp;
         h.phase_deg += phase;
@@ -146,14 +235,14 @@ pub fn sample_scenario(base: &Scenario, run_seed: u64) -> (Scenario, Vec<f64>) {
         a.phase_deg += phase;
     }
     for i in 0..3 {
-        s.approach.start_m[i] += draw(d.start_offset_m, 0.0);
+        s.approach.start_m[i] += value("start_offset_m", d.start_offset_m, 0.0);
     }
-    let mass_scale = draw(d.mass_scale, 1.0);
+    let mass_scale = value("mass_scale", d.mass_scale, 1.0);
     if s.controller.nominal_mass_kg.is_none() {
         s.controller.nominal_mass_kg = Some(s.uav.mass_kg);
     }
     s.uav.mass_kg *= mass_scale;
-    let drag = draw(d.drag_scale, 1.0);
+    let drag = value("drag_scale", d.drag_scale, 1.0);
     for a in &mut s.uav.drag_area_m2 {
         *a *= drag;
     }
@@ -169,6 +258,120 @@ pub fn sample_scenario(base: &Scenario, run_seed: u64) -> (Scenario, Vec<f64>) {
         drag,
     ]);
     (s, params)
+}
+
+/// The value that leaves a `[dispersion]` key's parameter as the base scenario has it.
+fn neutral_value(key: &str) -> f64 {
+    if key.ends_with("_scale") { 1.0 } else { 0.0 }
+}
+
+fn describe_dist(d: &Dist) -> String {
+    match d {
+        Dist::Uniform([lo, hi]) => format!("{{ uniform = [{lo}, {hi}] }}"),
+        Dist::Normal(n) => format!(
+            "{{ normal = {{ mean = {}, std = {}, min = {}, max = {} }} }}",
+            n.mean, n.std, n.min, n.max
+        ),
+    }
+}
+
+/// Checks, before a campaign starts, that every draw of the base scenario's `[dispersion]` gives a valid scenario:
+/// each key at each of its bounds (and, for the gust direction, every 15° between them) with the others at their
+/// neutral value, then every corner of all the keys' bounds together. On a problem the message names the
+/// `dispersion.<key>`, the scenario field it breaks and what that field allows, and how far the key may go.
+pub fn check_dispersion(base: &Scenario) -> Result<(), String> {
+    let Some(d) = &base.dispersion else {
+        return Ok(());
+    };
+    let dispersed: Vec<(&'static str, Dist)> = d
+        .entries()
+        .into_iter()
+        .filter_map(|(k, d)| d.map(|d| (k, d)))
+        .collect();
+    let validate_at = |pick: &dyn Fn(&str) -> Option<f64>| -> Result<(), Vec<FieldError>> {
+        let (s, _) = apply_dispersion(base, base.simulation.seed, |key, dist, neutral| {
+            match dist {
+                Some(_) => pick(key).unwrap_or(neutral),
+                None => neutral,
+            }
+        });
+        s.validate()
+    };
+    let mut problems = Vec::new();
+    for (key, dist) in &dispersed {
+        let (lo, hi) = dist.bounds();
+        let mut candidates = vec![lo, hi];
+        if *key == "gust_direction_offset_deg" && hi - lo <= 720.0 {
+            let mut a = (lo / 15.0).ceil() * 15.0;
+            while a < hi {
+                candidates.push(a);
+                a += 15.0;
+            }
+        }
+        for (i, &v) in candidates.iter().enumerate() {
+            let Err(errors) = validate_at(&|k| (k == *key).then_some(v)) else {
+                continue;
+            };
+            // how far the key may go in this direction, the rest of the scenario as it is
+            let neutral = neutral_value(key);
+            let (mut ok, mut bad) = (neutral, v);
+            for _ in 0..60 {
+                let mid = 0.5 * (ok + bad);
+                if validate_at(&|k| (k == *key).then_some(mid)).is_ok() {
+                    ok = mid;
+                } else {
+                    bad = mid;
+                }
+            }
+            let which = match i {
+                0 => format!("its lower bound {v}"),
+                1 => format!("its upper bound {v}"),
+                _ => format!("{v}"),
+            };
+            let side = if v < neutral { "down to" } else { "up to" };
+            let limit = format!("{:.6}", ok);
+            let limit = limit.trim_end_matches('0').trim_end_matches('.');
+            problems.push(format!(
+                "`dispersion.{key}` = {} can draw {which}, which gives {}; with the rest of this scenario it may \
+                 reach only {side} about {limit}",
+                describe_dist(dist),
+                errors[0]
+            ));
+            if i >= 1 {
+                break;
+            }
+        }
+    }
+    if problems.is_empty() && !dispersed.is_empty() && dispersed.len() <= 16 {
+        for mask in 0u32..(1 << dispersed.len()) {
+            let value = |k: &str| {
+                dispersed.iter().enumerate().find(|(_, (key, _))| *key == k).map(|(i, (_, d))| {
+                    let (lo, hi) = d.bounds();
+                    if mask & (1 << i) != 0 { hi } else { lo }
+                })
+            };
+            if let Err(errors) = validate_at(&value) {
+                let corner: Vec<String> = dispersed
+                    .iter()
+                    .map(|(k, _)| format!("{k} = {}", value(k).unwrap_or(f64::NAN)))
+                    .collect();
+                problems.push(format!(
+                    "the extreme draws of `dispersion` together ({}) give {}; narrow one of these distributions",
+                    corner.join(", "),
+                    errors[0]
+                ));
+                break;
+            }
+        }
+    }
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "the [dispersion] can draw scenarios that are not valid: {}",
+            problems.join("; ")
+        ))
+    }
 }
 
 /// One row of `runs.csv`.
@@ -346,67 +549,96 @@ fn split_csv(line: &str) -> Vec<String> {
 /// Parses `runs.csv` text written by [`rows_csv`] for a scenario with `gusts` gusts. A last line without its
 /// newline (a run cut off mid-write) is ignored.
 pub fn parse_rows(text: &str, gusts: usize, file: &str) -> Result<Vec<RunRow>, CsvError> {
-    let err = |line: usize, message: String| CsvError {
-        file: file.to_string(),
-        line,
-        message,
-    };
+    Ok(parse_rows_numbered(text, gusts, file)?
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect())
+}
+
+/// [`parse_rows`], each row with its 1-based line number in the file.
+pub fn parse_rows_numbered(
+    text: &str,
+    gusts: usize,
+    file: &str,
+) -> Result<Vec<(usize, RunRow)>, CsvError> {
     let mut lines = text.split_inclusive('\n');
-    let header = lines.next().ok_or_else(|| err(1, "empty file".into()))?;
-    if header.trim_end() != csv_header(gusts) {
-        return Err(err(
-            1,
-            "the header does not match this campaign's scenario".into(),
-        ));
-    }
-    let np = param_columns(gusts).len();
-    let nf = FIGURE_COLUMNS.len();
+    let header = lines.next().ok_or_else(|| CsvError {
+        file: file.to_string(),
+        line: 1,
+        message: "empty file".into(),
+    })?;
+    check_header(header, gusts).map_err(|message| CsvError {
+        file: file.to_string(),
+        line: 1,
+        message,
+    })?;
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
         let n = i + 2;
         if !line.ends_with('\n') {
             break;
         }
-        let f = split_csv(line.trim_end_matches('\n'));
-        if f.len() != 2 + np + 1 + nf + 1 {
-            return Err(err(
-                n,
-                format!("{} fields, expected {}", f.len(), 2 + np + 1 + nf + 1),
-            ));
-        }
-        let num = |s: &str| -> Result<f64, CsvError> {
-            if s.is_empty() {
-                Ok(f64::NAN)
-            } else {
-                s.parse()
-                    .map_err(|_| err(n, format!("`{s}` is not a number")))
-            }
-        };
-        let id = f[0]
-            .parse()
-            .map_err(|_| err(n, format!("run id `{}` is not a whole number", f[0])))?;
-        let seed = f[1]
-            .parse()
-            .map_err(|_| err(n, format!("seed `{}` is not a whole number", f[1])))?;
-        let params = f[2..2 + np]
-            .iter()
-            .map(|s| num(s))
-            .collect::<Result<_, _>>()?;
-        let outcome = f[2 + np].clone();
-        let figures = f[3 + np..3 + np + nf]
-            .iter()
-            .map(|s| num(s))
-            .collect::<Result<_, _>>()?;
-        rows.push(RunRow {
-            id,
-            seed,
-            outcome,
-            reason: f[3 + np + nf].clone(),
-            params,
-            figures,
-        });
+        let row = parse_line(line, gusts).map_err(|message| CsvError {
+            file: file.to_string(),
+            line: n,
+            message,
+        })?;
+        rows.push((n, row));
     }
     Ok(rows)
+}
+
+/// Checks a header line (with or without its newline) against the columns of a scenario with `gusts` gusts.
+pub fn check_header(line: &str, gusts: usize) -> Result<(), String> {
+    if line.trim_end() == csv_header(gusts) {
+        Ok(())
+    } else {
+        Err("the header does not match this campaign's scenario".into())
+    }
+}
+
+/// Parses one row line (its newline, if any, is ignored) of a scenario with `gusts` gusts.
+pub fn parse_line(line: &str, gusts: usize) -> Result<RunRow, String> {
+    let np = param_columns(gusts).len();
+    let nf = FIGURE_COLUMNS.len();
+    let f = split_csv(line.trim_end_matches('\n'));
+    if f.len() != 2 + np + 1 + nf + 1 {
+        return Err(format!(
+            "{} fields, expected {}",
+            f.len(),
+            2 + np + 1 + nf + 1
+        ));
+    }
+    let num = |s: &str| -> Result<f64, String> {
+        if s.is_empty() {
+            Ok(f64::NAN)
+        } else {
+            s.parse().map_err(|_| format!("`{s}` is not a number"))
+        }
+    };
+    let id = f[0]
+        .parse()
+        .map_err(|_| format!("run id `{}` is not a whole number", f[0]))?;
+    let seed = f[1]
+        .parse()
+        .map_err(|_| format!("seed `{}` is not a whole number", f[1]))?;
+    let params = f[2..2 + np]
+        .iter()
+        .map(|s| num(s))
+        .collect::<Result<_, _>>()?;
+    let outcome = f[2 + np].clone();
+    let figures = f[3 + np..3 + np + nf]
+        .iter()
+        .map(|s| num(s))
+        .collect::<Result<_, _>>()?;
+    Ok(RunRow {
+        id,
+        seed,
+        outcome,
+        reason: f[3 + np + nf].clone(),
+        params,
+        figures,
+    })
 }
 
 /// Mean and percentiles of one figure over the runs that have it.
