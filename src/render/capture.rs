@@ -226,10 +226,12 @@ enum Target {
         child: Child,
         tmp: PathBuf,
         dest: PathBuf,
+        _on_signal: output::RemoveOnSignal,
     },
     Frames {
         tmp: PathBuf,
         dest: PathBuf,
+        _on_signal: output::RemoveOnSignal,
     },
 }
 
@@ -261,6 +263,8 @@ impl VideoWriter {
             VideoFormat::Mp4 => {
                 let dest = dir.join("landing.mp4");
                 let tmp = dir.join(format!(".landing.mp4.{pid}.tmp"));
+                // removed if a signal stops the program before the video is complete
+                let on_signal = output::RemoveOnSignal::new(&tmp);
                 let child = Command::new("ffmpeg")
                     .args([
                         "-hide_banner",
@@ -307,11 +311,17 @@ impl VideoWriter {
                     .stderr(Stdio::piped())
                     .spawn()
                     .map_err(|e| RenderError::Ffmpeg(format!("cannot start ffmpeg: {e}")))?;
-                Target::Ffmpeg { child, tmp, dest }
+                Target::Ffmpeg {
+                    child,
+                    tmp,
+                    dest,
+                    _on_signal: on_signal,
+                }
             }
             VideoFormat::Png => {
                 let dest = dir.join("frames");
                 let tmp = dir.join(format!(".frames.{pid}.tmp"));
+                let on_signal = output::RemoveOnSignal::new(&tmp);
                 let _ = std::fs::remove_dir_all(&tmp);
                 std::fs::create_dir_all(&tmp).map_err(|source| {
                     RenderError::Output(output::OutputError::Folder {
@@ -319,7 +329,11 @@ impl VideoWriter {
                         source,
                     })
                 })?;
-                Target::Frames { tmp, dest }
+                Target::Frames {
+                    tmp,
+                    dest,
+                    _on_signal: on_signal,
+                }
             }
         };
         let dest = match &target {
@@ -402,6 +416,7 @@ fn write_frames(
             mut child,
             tmp,
             dest,
+            _on_signal,
         } => {
             let mut stdin = child.stdin.take().expect("piped");
             let mut failed = None;
@@ -441,12 +456,16 @@ fn write_frames(
                 let _ = std::fs::remove_file(&tmp);
                 return Err(RenderError::Ffmpeg(failed.unwrap_or_default()));
             }
-            std::fs::rename(&tmp, &dest).map_err(|source| {
+            output::rename_into_place(&tmp, &dest).map_err(|source| {
                 let _ = std::fs::remove_file(&tmp);
                 RenderError::Output(output::OutputError::File { path: dest, source })
             })
         }
-        Target::Frames { tmp, dest } => {
+        Target::Frames {
+            tmp,
+            dest,
+            _on_signal,
+        } => {
             let mut count = 0u64;
             let result = (|| {
                 for frame in recv.iter() {
@@ -472,7 +491,7 @@ fn write_frames(
                 return Err(e);
             }
             let _ = std::fs::remove_dir_all(&dest);
-            std::fs::rename(&tmp, &dest).map_err(|source| {
+            output::rename_into_place(&tmp, &dest).map_err(|source| {
                 let _ = std::fs::remove_dir_all(&tmp);
                 RenderError::Output(output::OutputError::Folder { path: dest, source })
             })

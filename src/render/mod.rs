@@ -148,6 +148,11 @@ impl RenderRequest {
                 "--time {t}: must be a finite number of seconds >= 0"
             )));
         }
+        if self.bench_frames == Some(0) {
+            return Err(RenderError::Option(
+                "--bench-frames 0: must be at least 1 (leave it out to draw no extra frames)".into(),
+            ));
+        }
         if self.fps == 0 || self.fps > 240 {
             return Err(RenderError::Option(format!(
                 "--fps {}: must be in [1, 240]",
@@ -229,7 +234,8 @@ pub fn render_to_dir(
         Some(_) => Some(Capture::new(&gpu, req.width, req.height, false)?),
         None => None,
     };
-    output::prepare_dir(dir)?;
+    // made here, and removed again on an error or a signal if it is new
+    let out_dir = output::OutDir::create(dir)?;
     let opts = DrawOptions::new(camera);
     let mut report = RenderReport {
         adapter: gpu.describe(),
@@ -301,6 +307,7 @@ pub fn render_to_dir(
         report.video_frames = Some((frames, wall));
         report.video_s = Some(length);
     }
+    out_dir.keep();
     Ok(report)
 }
 

@@ -215,6 +215,20 @@ pub fn uub_check(scenario: &Scenario, cr: &ControllerRun) -> Option<UubCheck> {
     })
 }
 
+impl UubCheck {
+    /// The verdict in words: `holds`, `does not hold`, or `not evaluated (no samples)` when the run has no sample in
+    /// any window (nothing to check).
+    pub fn verdict(&self) -> &'static str {
+        if self.windows.is_empty() {
+            "not evaluated (no samples)"
+        } else if self.holds {
+            "holds"
+        } else {
+            "does not hold"
+        }
+    }
+}
+
 /// The UUB section: the definition, a table of every window, and the verdict in words with the numbers.
 pub fn uub_blocks(uub: &[UubCheck]) -> Vec<Block> {
     let mut b = vec![Block::Para(
@@ -306,10 +320,18 @@ pub fn uub_blocks(uub: &[UubCheck]) -> Vec<Block> {
                 100.0 * a.max_s_mps / a.estimation.bound_mps.max(1e-12)
             );
         }
+        if u.windows.is_empty() {
+            t.push_str(
+                "the UUB inequality is **not evaluated (no samples)**: the run has no logged sample in the approach \
+                 or a gust window.",
+            );
+            b.push(Block::Para(t));
+            continue;
+        }
         let _ = write!(
             t,
             "The UUB inequality with δ **{}** at every sample of every window",
-            if u.holds { "holds" } else { "does not hold" }
+            u.verdict()
         );
         if u.holds_with_estimation_error_only {
             t.push_str(", and so does the one with δ_d alone.");
@@ -781,18 +803,57 @@ pub fn write_report(
         &blocks,
         &images,
     );
-    output::prepare_dir(dir)?;
+    // every file is written into a temporary folder first and moved into place at the end, so that an error, a
+    // signal, or a kill leaves either the whole set or none of it (a killed run's temporary folder is swept by the
+    // next run into the folder)
+    let guard = output::OutDir::create(dir)?;
+    let staging = dir.join(format!(".report.{}.tmp", std::process::id()));
+    let _staging_on_signal = output::RemoveOnSignal::new(&staging);
+    let staged = (|| -> Result<Vec<(PathBuf, PathBuf)>, ReportError> {
+        std::fs::create_dir(&staging).map_err(|source| output::OutputError::Folder {
+            path: staging.clone(),
+            source,
+        })?;
+        let mut moves = Vec::new();
+        let texts = [("report.md", md.as_bytes()), ("report.html", html.as_bytes())];
+        for (name, bytes) in images
+            .iter()
+            .map(|(n, b)| (n.as_str(), b.as_slice()))
+            .chain(texts)
+        {
+            let tmp = staging.join(name);
+            std::fs::write(&tmp, bytes).map_err(|source| output::OutputError::File {
+                path: dir.join(name),
+                source,
+            })?;
+            moves.push((tmp, dir.join(name)));
+        }
+        Ok(moves)
+    })();
+    let moves = match staged {
+        Ok(m) => m,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            return Err(e);
+        }
+    };
     let mut files = Vec::new();
-    for (name, png) in &images {
-        let p = dir.join(name);
-        output::write_atomic(&p, png)?;
-        files.push(p);
+    let mut placed = Vec::new();
+    for (tmp, dest) in moves {
+        // a signal now removes what was already moved as well
+        placed.push(output::RemoveOnSignal::new(&dest));
+        if let Err(source) = output::rename_into_place(&tmp, &dest) {
+            let _ = std::fs::remove_dir_all(&staging);
+            for f in &files {
+                let _ = std::fs::remove_file(f);
+            }
+            return Err(output::OutputError::File { path: dest, source }.into());
+        }
+        files.push(dest);
     }
-    for (name, text) in [("report.md", &md), ("report.html", &html)] {
-        let p = dir.join(name);
-        output::write_atomic(&p, text.as_bytes())?;
-        files.push(p);
-    }
+    let _ = std::fs::remove_dir(&staging);
+    drop(placed);
+    guard.keep();
     Ok(Report { runs, uub, files })
 }
 
