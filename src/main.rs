@@ -32,7 +32,7 @@ fn stdout_result(r: std::io::Result<()>) {
         if e.kind() == std::io::ErrorKind::BrokenPipe {
             std::process::exit(0);
         }
-        eprintln!("error: cannot write to standard output: {e}");
+        output::stderr_line(&format!("error: cannot write to standard output: {e}"));
         std::process::exit(2);
     }
 }
@@ -62,6 +62,15 @@ struct ScenarioArgs {
 }
 
 impl ScenarioArgs {
+    /// Where the scenario comes from, for messages.
+    fn origin(&self) -> String {
+        match (&self.preset, &self.scenario) {
+            (_, Some(path)) => path.display().to_string(),
+            (Some(name), None) => format!("preset {name}"),
+            (None, None) => "preset paper".into(),
+        }
+    }
+
     fn load(&self) -> Result<Scenario> {
         let mut s = match (&self.preset, &self.scenario) {
             (_, Some(path)) => Scenario::from_file(path)?,
@@ -297,8 +306,31 @@ fn print_summary(s: &Summary) {
     }
 }
 
+/// Set by the first Ctrl-C (or SIGTERM, SIGHUP) during a campaign: start no new runs.
+static INTERRUPT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// Whether a signal stops the program gracefully (a campaign) rather than at once.
+static GRACEFUL: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// On SIGINT, SIGTERM or SIGHUP: during a campaign the first one stops starting runs (the campaign then writes its
+/// partial runs.csv); otherwise, and on a second one, the unfinished outputs (temporary files, folders this process
+/// made) are removed and the program exits with status 130.
+fn install_signal_handler() {
+    use std::sync::atomic::Ordering;
+    let _ = ctrlc::set_handler(|| {
+        if GRACEFUL.load(Ordering::SeqCst) && !INTERRUPT.swap(true, Ordering::SeqCst) {
+            output::stderr_line(
+                "interrupted: finishing the landings in flight (Ctrl-C again to stop at once)",
+            );
+            return;
+        }
+        output::cleanup_on_signal();
+        std::process::exit(130);
+    });
+}
+
 fn main() {
     let cli = Cli::parse();
+    install_signal_handler();
     if let Err(e) = real_main(cli) {
         // The library's messages already quote their causes: print each cause only once.
         let mut msg = e.to_string();
@@ -309,7 +341,7 @@ fn main() {
                 msg.push_str(&c);
             }
         }
-        eprintln!("error: {msg}");
+        output::stderr_line(&format!("error: {msg}"));
         std::process::exit(2);
     }
 }
@@ -324,8 +356,9 @@ fn real_main(cli: Cli) -> Result<()> {
             let s = scenario.load()?;
             let kind = controller.unwrap_or(s.controller.kind);
             let (run, summary) = fly(&s, kind)?;
-            output::prepare_dir(&out)?;
+            let dir = output::OutDir::create(&out)?;
             output::write_run(&out, &run.samples, &summary)?;
+            dir.keep();
             print_summary(&summary);
             outln!("wrote {}/trajectory.csv and summary.json", out.display());
         }
@@ -340,13 +373,16 @@ fn real_main(cli: Cli) -> Result<()> {
             }
             let table = metrics::comparison_table(&summaries);
             if let Some(dir) = out {
-                output::prepare_dir(&dir)?;
+                let guard = output::OutDir::create(&dir)?;
+                let mut subs = Vec::new();
                 for (run, summary) in runs.iter().zip(&summaries) {
                     let sub = dir.join(run.controller.name());
-                    output::prepare_dir(&sub)?;
+                    subs.push(output::OutDir::create(&sub)?);
                     output::write_run(&sub, &run.samples, summary)?;
                 }
                 output::write_atomic(&dir.join("compare.md"), table.as_bytes())?;
+                subs.into_iter().for_each(output::OutDir::keep);
+                guard.keep();
             }
             out!("{table}");
         }
@@ -441,36 +477,33 @@ fn real_main(cli: Cli) -> Result<()> {
             resume,
             out,
         } => {
-            let s = scenario.load()?;
-            let kind = controller.unwrap_or(s.controller.kind);
-            if runs == 0 {
-                bail!("--runs must be at least 1");
+            let max = shipland::batch::MAX_RUNS;
+            if runs == 0 || runs > max {
+                bail!(
+                    "--runs {runs}: must be in 1 to {max} (a campaign holds all its rows in memory, about 0.5 kB \
+                     each; split a larger study into campaigns with different --seed)"
+                );
             }
             let threads = threads
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
             if threads == 0 {
-                bail!("--threads must be at least 1");
+                bail!("--threads 0: must be at least 1");
             }
-            if let Some([_, m]) = shard
+            if let Some([k, m]) = shard
                 && m > runs
             {
-                bail!("--shard ?/{m}: more shards than --runs {runs}");
+                bail!("--shard {k}/{m}: more shards than --runs {runs}");
             }
+            let s = scenario.load()?;
+            let kind = controller.unwrap_or(s.controller.kind);
+            shipland::batch::check_dispersion(&s)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.origin()))?;
             if s.dispersion.is_none() {
-                eprintln!(
-                    "note: the scenario has no [dispersion] section: every run flies the same landing"
+                output::stderr_line(
+                    "note: the scenario has no [dispersion] section: every run flies the same landing",
                 );
             }
-            static INTERRUPT: std::sync::atomic::AtomicBool =
-                std::sync::atomic::AtomicBool::new(false);
-            let _ = ctrlc::set_handler(|| {
-                if INTERRUPT.swap(true, std::sync::atomic::Ordering::Relaxed) {
-                    std::process::exit(130);
-                }
-                eprintln!(
-                    "interrupted: finishing the landings in flight (Ctrl-C again to stop at once)"
-                );
-            });
+            GRACEFUL.store(true, std::sync::atomic::Ordering::SeqCst);
             let t0 = Instant::now();
             let result = shipland::batch::campaign::run(&shipland::batch::campaign::Options {
                 scenario: &s,
@@ -485,6 +518,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 progress: true,
             })?;
             let wall = t0.elapsed().as_secs_f64();
+            let threads = result.threads;
             match &result.aggregate {
                 Some(a) => outln!(
                     "{} landings ({}) in {wall:.1} s on {threads} threads: {:.1} % landed (95 % CI {:.1}–{:.1} %), touchdown error p95 {} m; wrote {}",
@@ -499,11 +533,11 @@ fn real_main(cli: Cli) -> Result<()> {
                     out.display()
                 ),
                 None => {
-                    eprintln!(
+                    output::stderr_line(&format!(
                         "interrupted after {} landings: {}/runs.csv holds them; complete it with the same command and --resume",
                         result.rows.len(),
                         out.display()
-                    );
+                    ));
                     std::process::exit(130);
                 }
             }
@@ -530,8 +564,9 @@ fn real_main(cli: Cli) -> Result<()> {
             let run_out = out.unwrap_or_else(|| dir.join(format!("run-{run}")));
             let sim_run = sim::run(&s, kind)?;
             let summary = metrics::summarize(&sim_run, seed);
-            output::prepare_dir(&run_out)?;
+            let guard = output::OutDir::create(&run_out)?;
             output::write_run(&run_out, &sim_run.samples, &summary)?;
+            guard.keep();
             print_summary(&summary);
             outln!(
                 "run {run} (seed {seed}) replayed into {}",
@@ -552,15 +587,17 @@ fn real_main(cli: Cli) -> Result<()> {
                 print_summary(&r.summary);
             }
             for u in &report.uub {
-                let a = u.windows.iter().find(|w| w.name == "approach");
-                outln!(
-                    "UUB {}: {} (approach: max |s| {:.4} m/s, bound {:.4} m/s; with the estimation error alone {:.4} m/s)",
-                    u.controller,
-                    if u.holds { "holds" } else { "does not hold" },
-                    a.map_or(0.0, |w| w.max_s_mps),
-                    a.map_or(0.0, |w| w.loop_mismatch.bound_mps),
-                    a.map_or(0.0, |w| w.estimation.bound_mps)
-                );
+                match u.windows.iter().find(|w| w.name == "approach") {
+                    Some(a) => outln!(
+                        "UUB {}: {} (approach: max |s| {:.4} m/s, bound {:.4} m/s; with the estimation error alone {:.4} m/s)",
+                        u.controller,
+                        u.verdict(),
+                        a.max_s_mps,
+                        a.loop_mismatch.bound_mps,
+                        a.estimation.bound_mps
+                    ),
+                    None => outln!("UUB {}: {}", u.controller, u.verdict()),
+                }
             }
             outln!(
                 "wrote {} files to {}: report.md, report.html and {} figures",
@@ -675,7 +712,10 @@ fn real_main(cli: Cli) -> Result<()> {
             );
         }
         Command::EnvPlots { out } => {
-            for line in shipland::envplot::write_all(&out)? {
+            let guard = output::OutDir::create(&out)?;
+            let lines = shipland::envplot::write_all(&out)?;
+            guard.keep();
+            for line in lines {
                 outln!("{line}");
             }
             outln!("wrote the environment figures to {}", out.display());
