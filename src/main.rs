@@ -324,8 +324,26 @@ fn install_signal_handler() {
             return;
         }
         output::cleanup_on_signal();
-        std::process::exit(130);
+        exit_now(130);
     });
+}
+
+#[cfg(unix)]
+unsafe extern "C" {
+    /// POSIX `_exit`: ends the process without running `atexit` handlers.
+    fn _exit(status: std::ffi::c_int) -> !;
+}
+
+/// Ends the process at once, from the signal handler's thread: without the C library's `atexit` handlers, which
+/// (Mesa's, during a render) crash while other threads still use them.
+fn exit_now(code: i32) -> ! {
+    #[cfg(unix)]
+    // SAFETY: `_exit` takes any status and never returns; it touches no Rust state.
+    unsafe {
+        _exit(code)
+    }
+    #[cfg(not(unix))]
+    std::process::exit(code)
 }
 
 fn main() {

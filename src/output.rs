@@ -427,4 +427,36 @@ mod tests {
         push_fixed6(&mut s, f64::NAN);
         assert_eq!(s, "NaN");
     }
+
+    #[test]
+    fn temporary_names_give_their_process_id() {
+        assert_eq!(temp_name_pid(".summary.json.1234.tmp"), Some(1234));
+        assert_eq!(temp_name_pid(".frames.77.tmp"), Some(77));
+        assert_eq!(temp_name_pid(".landing.mp4.5.tmp"), Some(5));
+        for n in ["summary.json.1234.tmp", ".x.12a.tmp", "..1.tmp", ".x.1.tmpx", ".x..tmp", ".shipland.lock"] {
+            assert_eq!(temp_name_pid(n), None, "{n}");
+        }
+    }
+
+    /// An `OutDir` removes the folders it made (the topmost new one), never one that existed, unless kept.
+    #[test]
+    fn out_dir_removes_only_what_it_made() {
+        let base = std::env::temp_dir().join(format!("shipland-outdir-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        std::fs::create_dir_all(&base).unwrap();
+        let deep = base.join("a").join("b");
+        {
+            let g = OutDir::create(&deep).unwrap();
+            assert!(g.is_new() && deep.is_dir());
+        }
+        assert!(!base.join("a").exists() && base.is_dir());
+        {
+            let g = OutDir::create(&base).unwrap();
+            assert!(!g.is_new());
+        }
+        assert!(base.is_dir());
+        OutDir::create(&deep).unwrap().keep();
+        assert!(deep.is_dir());
+        let _ = std::fs::remove_dir_all(&base);
+    }
 }

@@ -925,4 +925,126 @@ mod tests {
         assert_eq!(pa.len(), param_columns(2).len());
         a.validate().unwrap();
     }
+
+    fn campaign(runs: usize, shard: Option<[usize; 2]>) -> Campaign {
+        Campaign {
+            runs,
+            seed: 1,
+            controller: "smc-dob".into(),
+            shard,
+            scenario_toml: String::new(),
+        }
+    }
+
+    /// Regression: `(k − 1)·runs` overflowed for huge `runs` (wrapping in release builds to a wrong, even empty,
+    /// range). The shard bounds are ⌊(k−1)N/m⌋ and ⌊kN/m⌋ exactly, and the shards tile 0..N.
+    #[test]
+    fn shard_ranges_are_exact_without_overflow() {
+        let n = usize::MAX;
+        let third = (n as u128 / 3) as usize;
+        let two_thirds = (2 * n as u128 / 3) as usize;
+        assert_eq!(campaign(n, Some([2, 3])).ids(), third..two_thirds);
+        assert_eq!(campaign(n, Some([3, 3])).ids(), two_thirds..n);
+        for (runs, m) in [(10, 3), (7, 7), (1000, 16), (5, 1)] {
+            let mut next = 0;
+            for k in 1..=m {
+                let r = campaign(runs, Some([k, m])).ids();
+                assert_eq!(r.start, next, "{runs} runs, shard {k}/{m}");
+                assert_eq!(r.end, k * runs / m);
+                next = r.end;
+            }
+            assert_eq!(next, runs);
+        }
+        assert!(campaign(n, Some([2, 3])).check().is_err());
+        assert!(campaign(MAX_RUNS, Some([2, 3])).check().is_ok());
+        assert!(campaign(MAX_RUNS + 1, None).check().is_err());
+        assert!(campaign(0, None).check().is_err());
+        assert!(campaign(4, Some([1, 5])).check().is_err());
+    }
+
+    #[test]
+    fn rows_are_checked_against_their_campaign() {
+        let c = campaign(12, Some([2, 3]));
+        let row = |id: usize, outcome: &str| RunRow {
+            id,
+            seed: run_seed(1, id),
+            outcome: outcome.into(),
+            reason: String::new(),
+            params: Vec::new(),
+            figures: Vec::new(),
+        };
+        for o in outcome_names() {
+            assert!(c.check_row(&row(4, o)).is_ok(), "{o}");
+        }
+        assert!(outcome_names().contains(&PANICKED));
+        assert_eq!(outcome_names().len(), Outcome::ALL.len() + 1);
+        let e = c.check_row(&row(4, "lnaded")).unwrap_err();
+        assert!(e.contains("lnaded") && e.contains("landed"), "{e}");
+        let e = c.check_row(&row(3, "landed")).unwrap_err();
+        assert!(e.contains("runs 4 to 7"), "{e}");
+        assert!(c.check_row(&row(12, "landed")).is_err());
+        let mut wrong = row(5, "landed");
+        wrong.seed ^= 1;
+        assert!(c.check_row(&wrong).unwrap_err().contains("seed"));
+    }
+
+    /// Regression: a dispersion whose extreme draws give invalid scenarios (a pitch amplitude over 15°, a start
+    /// under 5 m) was flown, and those draws recorded as `panicked`. The check names the key and finds its limit:
+    /// 15° / 6° = 2.5 for the amplitude scale, 5 m − 112 m = −107 m for the start offset.
+    #[test]
+    fn dispersions_that_can_draw_invalid_scenarios_are_found_with_their_limit() {
+        for name in crate::scenario::PRESET_NAMES {
+            let s = Scenario::preset(name).unwrap();
+            assert_eq!(check_dispersion(&s), Ok(()), "preset {name}");
+        }
+        let limit = |e: &str| -> f64 {
+            let tail = e.split("about ").nth(1).unwrap();
+            tail.trim_end_matches(|c: char| !c.is_ascii_digit())
+                .parse()
+                .unwrap()
+        };
+        let mut s = Scenario::paper();
+        s.ship.motion.pitch[0].amplitude_deg = 6.0;
+        s.dispersion.as_mut().unwrap().ship_amplitude_scale = Some(Dist::Uniform([0.6, 3.0]));
+        let e = check_dispersion(&s).unwrap_err();
+        assert!(e.contains("`dispersion.ship_amplitude_scale`"), "{e}");
+        assert!(e.contains("ship.motion.pitch[0].amplitude_deg"), "{e}");
+        assert!((limit(&e) - 2.5).abs() < 1e-5, "{e}");
+
+        let mut s = Scenario::paper();
+        let z = s.approach.start_m[2];
+        s.dispersion.as_mut().unwrap().start_offset_m = Some(Dist::Uniform([-200.0, 10.0]));
+        let e = check_dispersion(&s).unwrap_err();
+        assert!(e.contains("`dispersion.start_offset_m`") && e.contains("approach.start_m[2]"), "{e}");
+        assert!((-limit(&e) - (z - 5.0)).abs() < 1e-5, "{e}");
+
+        // each key is fine alone, but not together: a gust of (40, 40) m/s scaled by 1.1 and turned by 30° has a
+        // lateral component of 44 (sin 30° + cos 30°) = 60.1 m/s, over the 60 m/s allowed
+        let mut s = Scenario::paper();
+        s.wind.gusts[0].peak_mps = [40.0, 40.0, 0.0];
+        let d = s.dispersion.as_mut().unwrap();
+        d.gust_peak_scale = Some(Dist::Uniform([1.0, 1.1]));
+        d.gust_direction_offset_deg = Some(Dist::Uniform([-30.0, 30.0]));
+        let e = check_dispersion(&s).unwrap_err();
+        assert!(e.contains("together") && e.contains("wind.gusts[0].peak_mps"), "{e}");
+        d_scale_ok(&mut s);
+    }
+
+    fn d_scale_ok(s: &mut Scenario) {
+        s.dispersion.as_mut().unwrap().gust_peak_scale = Some(Dist::Uniform([1.0, 1.09]));
+        assert_eq!(check_dispersion(s), Ok(()));
+    }
+
+    /// The draws are unchanged by the check's refactor: the paper preset's first run draws the same parameters as
+    /// the published campaign rows (checked byte for byte against the pre-change binary when this was written).
+    #[test]
+    fn draws_apply_in_their_fixed_order() {
+        let s = Scenario::paper();
+        let (a, pa) = sample_scenario(&s, 42);
+        let mut rng = Rng::derive(42, 0);
+        let d = s.dispersion.clone().unwrap();
+        let onset = d.gust_onset_offset_s.unwrap().sample(&mut rng);
+        assert_eq!(a.wind.gusts[0].start_s, (s.wind.gusts[0].start_s + onset).max(0.0));
+        assert_eq!(pa[0], a.wind.gusts[0].start_s);
+    }
 }

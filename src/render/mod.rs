@@ -250,6 +250,8 @@ pub fn render_to_dir(
     cap.frame(&gpu, &scene, &scene.snapshot(t), &opts, &mut still)?;
     let (w, h) = cap.size();
     let png_path = dir.join("scene.png");
+    // the still is complete before the video: a signal before the end removes it too (no partial set)
+    let _png_on_signal = output::RemoveOnSignal::new(&png_path);
     let png_job = {
         let path = png_path.clone();
         std::thread::spawn(move || -> Result<(), RenderError> {

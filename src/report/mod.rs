@@ -884,4 +884,21 @@ mod tests {
             "a <code>x&lt;y</code> <strong>b</strong> &amp; c"
         );
     }
+
+    /// Regression: a run with no samples in any window was reported as "UUB does not hold".
+    #[test]
+    fn uub_without_samples_is_not_evaluated() {
+        let u = UubCheck {
+            controller: "smc".into(),
+            mass_kg: 40.0,
+            lambda_min_kd_per_s: 4.0,
+            windows: Vec::new(),
+            holds: false,
+            holds_with_estimation_error_only: false,
+        };
+        assert_eq!(u.verdict(), "not evaluated (no samples)");
+        let md = to_markdown(&uub_blocks(&[u]));
+        assert!(md.contains("not evaluated (no samples)"), "{md}");
+        assert!(!md.contains("does not hold"), "{md}");
+    }
 }
