@@ -138,10 +138,10 @@ enum Command {
         /// Controller (default: the scenario's).
         #[arg(long, value_parser = parse_controller)]
         controller: Option<ControllerKind>,
-        /// Runs of the whole campaign.
+        /// Runs of the whole campaign (1 to 10,000,000).
         #[arg(long)]
         runs: usize,
-        /// Worker threads (default: all cores).
+        /// Worker threads (default: all cores; at most 4 x the cores, up to 256, and never more than the runs to fly).
         #[arg(long)]
         threads: Option<usize>,
         /// Run only shard K of M (1-based), for a cluster's job array: `--shard 2/4`.

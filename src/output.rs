@@ -107,7 +107,10 @@ pub fn rename_into_place(from: &Path, to: &Path) -> io::Result<()> {
     let _lock = ON_SIGNAL_REMOVE.lock();
     if TERMINATING.load(Ordering::SeqCst) {
         remove_path(from);
-        return Err(io::Error::new(io::ErrorKind::Interrupted, "stopped by a signal"));
+        return Err(io::Error::new(
+            io::ErrorKind::Interrupted,
+            "stopped by a signal",
+        ));
     }
     std::fs::rename(from, to)
 }
@@ -433,7 +436,14 @@ mod tests {
         assert_eq!(temp_name_pid(".summary.json.1234.tmp"), Some(1234));
         assert_eq!(temp_name_pid(".frames.77.tmp"), Some(77));
         assert_eq!(temp_name_pid(".landing.mp4.5.tmp"), Some(5));
-        for n in ["summary.json.1234.tmp", ".x.12a.tmp", "..1.tmp", ".x.1.tmpx", ".x..tmp", ".shipland.lock"] {
+        for n in [
+            "summary.json.1234.tmp",
+            ".x.12a.tmp",
+            "..1.tmp",
+            ".x.1.tmpx",
+            ".x..tmp",
+            ".shipland.lock",
+        ] {
             assert_eq!(temp_name_pid(n), None, "{n}");
         }
     }

@@ -91,7 +91,9 @@ fn killed_campaign_with_a_damaged_journal_resumes_to_the_clean_result() {
             .stderr(Stdio::null())
             .spawn()
             .unwrap();
-        wait_for(&mut child, "the journal held 5 rows", || lines(&journal) >= 6);
+        wait_for(&mut child, "the journal held 5 rows", || {
+            lines(&journal) >= 6
+        });
         child.kill().unwrap();
         child.wait().unwrap();
         let text = std::fs::read_to_string(&journal).unwrap();
@@ -139,7 +141,12 @@ fn killed_campaign_with_a_damaged_journal_resumes_to_the_clean_result() {
         names.sort();
         assert_eq!(
             names,
-            ["aggregate.json", "campaign.json", "dispersion.png", "runs.csv"],
+            [
+                "aggregate.json",
+                "campaign.json",
+                "dispersion.png",
+                "runs.csv"
+            ],
             "{damage}"
         );
     }
@@ -172,7 +179,10 @@ fn a_second_campaign_into_a_folder_in_use_is_refused() {
             "{extra:?}: {e}"
         );
     }
-    assert!(first.try_wait().unwrap().is_none(), "the first campaign ended");
+    assert!(
+        first.try_wait().unwrap().is_none(),
+        "the first campaign ended"
+    );
     first.kill().unwrap();
     first.wait().unwrap();
     let _ = std::fs::remove_dir_all(&d);
@@ -189,13 +199,24 @@ fn a_failed_journal_write_stops_the_campaign_with_a_clear_error() {
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
-    let size = std::fs::metadata(clean.join("campaign.json")).unwrap().len();
+    let size = std::fs::metadata(clean.join("campaign.json"))
+        .unwrap()
+        .len();
     let full = d.join("full");
     let limit = size / 1024 + 2; // campaign.json fits, the journal does not for long
     let o = with_file_limit(
         limit,
         &[
-            "batch", "--preset", "paper", "--seed", "9", "--runs", "30", "--threads", "2", "--out",
+            "batch",
+            "--preset",
+            "paper",
+            "--seed",
+            "9",
+            "--runs",
+            "30",
+            "--threads",
+            "2",
+            "--out",
             full.to_str().unwrap(),
         ],
     );
@@ -205,7 +226,10 @@ fn a_failed_journal_write_stops_the_campaign_with_a_clear_error() {
         e.contains("cannot append to the journal") && e.contains("runs.journal.csv"),
         "{e}"
     );
-    assert!(e.contains("stopped after") && !e.contains("panicked"), "{e}");
+    assert!(
+        e.contains("stopped after") && !e.contains("panicked"),
+        "{e}"
+    );
     let o = batch_cmd(&["--runs", "30", "--threads", "2", "--resume"], &full)
         .output()
         .unwrap();
@@ -389,7 +413,10 @@ fn merge_and_resume_refuse_rows_that_do_not_belong() {
             .unwrap();
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "resume {name}: {e}");
-        assert!(e.contains("line 3") && e.contains(must), "resume {name}: {e}");
+        assert!(
+            e.contains("line 3") && e.contains(must),
+            "resume {name}: {e}"
+        );
     }
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -421,22 +448,41 @@ fn full_disk_failures_leave_no_new_folder_and_keep_old_ones() {
     let n = new.to_str().unwrap();
     let cases: [(&str, Vec<&str>, u64); 5] = [
         ("run", vec!["run", "--preset", "paper", "--out", n], 0),
-        ("compare", vec!["compare", "--preset", "paper", "--out", n], 0),
+        (
+            "compare",
+            vec!["compare", "--preset", "paper", "--out", n],
+            0,
+        ),
         (
             "rerun",
-            vec!["rerun", campaign.to_str().unwrap(), "--run", "1", "--out", n],
+            vec![
+                "rerun",
+                campaign.to_str().unwrap(),
+                "--run",
+                "1",
+                "--out",
+                n,
+            ],
             0,
         ),
         ("env-plots", vec!["env-plots", "--out", n], 0),
         // the first figures fit, a later one does not
-        ("report", vec!["report", "--preset", "paper", "--out", n], 200),
+        (
+            "report",
+            vec!["report", "--preset", "paper", "--out", n],
+            200,
+        ),
     ];
     for (name, args, kib) in &cases {
         let o = with_file_limit(*kib, args);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{name}: {e}");
         assert!(!e.contains("panicked"), "{name}: {e}");
-        assert!(!d.join("new").exists(), "{name}: left {}", d.join("new").display());
+        assert!(
+            !d.join("new").exists(),
+            "{name}: left {}",
+            d.join("new").display()
+        );
     }
     // an existing folder is not removed, and gets no partial output
     let old = d.join("old");
@@ -506,7 +552,14 @@ fn a_signal_during_render_video_leaves_nothing_behind() {
                 std::fs::create_dir_all(&out).unwrap();
             }
             let mut child = Command::new(bin())
-                .args(["render", "--preset", "paper", "--video", "--video-format", format])
+                .args([
+                    "render",
+                    "--preset",
+                    "paper",
+                    "--video",
+                    "--video-format",
+                    format,
+                ])
                 .args(["--width", "320", "--height", "180", "--out"])
                 .arg(&out)
                 .stdout(Stdio::null())
@@ -578,10 +631,20 @@ fn empty_ranges_are_said_in_words() {
         .unwrap();
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(e.contains("has no runs") && !e.contains("18446744073709551615"), "{e}");
+    assert!(
+        e.contains("has no runs") && !e.contains("18446744073709551615"),
+        "{e}"
+    );
     assert!(!c.join("run-0").exists());
     let o = Command::new(bin())
-        .args(["render", "--preset", "paper", "--bench-frames", "0", "--out"])
+        .args([
+            "render",
+            "--preset",
+            "paper",
+            "--bench-frames",
+            "0",
+            "--out",
+        ])
         .arg(d.join("r"))
         .output()
         .unwrap();

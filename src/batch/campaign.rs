@@ -185,7 +185,11 @@ struct Journal {
 
 impl Journal {
     /// Replaces the journal with `header` and `rows` (temporary file and rename), then opens it for appending.
-    fn start(path: &Path, gusts: usize, rows: &BTreeMap<usize, RunRow>) -> Result<Journal, BatchError> {
+    fn start(
+        path: &Path,
+        gusts: usize,
+        rows: &BTreeMap<usize, RunRow>,
+    ) -> Result<Journal, BatchError> {
         let mut text = super::csv_header(gusts);
         text.push('\n');
         for r in rows.values() {
@@ -506,7 +510,9 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
     if let Some(source) = failure {
         // keep what was written: the journal's complete lines, and all the rows so far in runs.csv if it can be
         // written
-        let path = journal.into_inner().map_or(journal_path.clone(), |j| j.path);
+        let path = journal
+            .into_inner()
+            .map_or(journal_path.clone(), |j| j.path);
         let kept = match output::write_atomic(&runs_csv, rows_csv(&rows, gusts).as_bytes()) {
             Ok(()) => format!("their rows are in {}", runs_csv.display()),
             Err(e) => format!("{e}; the journal keeps the rows it could write"),
@@ -591,6 +597,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
     }
     campaign.shard = None;
     let dir = OutDir::create(out)?;
+    let _lock = FolderLock::acquire(out)?;
     let rows: Vec<RunRow> = rows.into_values().collect();
     let agg = write_result(out, &campaign, &scenario, &rows)?;
     dir.keep();

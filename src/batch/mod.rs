@@ -199,7 +199,11 @@ fn apply_dispersion(
     for g in &mut s.wind.gusts {
         let onset = value("gust_onset_offset_s", d.gust_onset_offset_s, 0.0);
         let scale = value("gust_peak_scale", d.gust_peak_scale, 1.0);
-        let turn = value("gust_direction_offset_deg", d.gust_direction_offset_deg, 0.0);
+        let turn = value(
+            "gust_direction_offset_deg",
+            d.gust_direction_offset_deg,
+            0.0,
+        );
         let dur = value("gust_duration_scale", d.gust_duration_scale, 1.0);
         g.start_s = (g.start_s + onset).max(0.0);
         let peak =
@@ -289,12 +293,14 @@ pub fn check_dispersion(base: &Scenario) -> Result<(), String> {
         .filter_map(|(k, d)| d.map(|d| (k, d)))
         .collect();
     let validate_at = |pick: &dyn Fn(&str) -> Option<f64>| -> Result<(), Vec<FieldError>> {
-        let (s, _) = apply_dispersion(base, base.simulation.seed, |key, dist, neutral| {
-            match dist {
+        let (s, _) = apply_dispersion(
+            base,
+            base.simulation.seed,
+            |key, dist, neutral| match dist {
                 Some(_) => pick(key).unwrap_or(neutral),
                 None => neutral,
-            }
-        });
+            },
+        );
         s.validate()
     };
     let mut problems = Vec::new();
@@ -345,10 +351,14 @@ pub fn check_dispersion(base: &Scenario) -> Result<(), String> {
     if problems.is_empty() && !dispersed.is_empty() && dispersed.len() <= 16 {
         for mask in 0u32..(1 << dispersed.len()) {
             let value = |k: &str| {
-                dispersed.iter().enumerate().find(|(_, (key, _))| *key == k).map(|(i, (_, d))| {
-                    let (lo, hi) = d.bounds();
-                    if mask & (1 << i) != 0 { hi } else { lo }
-                })
+                dispersed
+                    .iter()
+                    .enumerate()
+                    .find(|(_, (key, _))| *key == k)
+                    .map(|(i, (_, d))| {
+                        let (lo, hi) = d.bounds();
+                        if mask & (1 << i) != 0 { hi } else { lo }
+                    })
             };
             if let Err(errors) = validate_at(&value) {
                 let corner: Vec<String> = dispersed
@@ -1015,7 +1025,10 @@ mod tests {
         let z = s.approach.start_m[2];
         s.dispersion.as_mut().unwrap().start_offset_m = Some(Dist::Uniform([-200.0, 10.0]));
         let e = check_dispersion(&s).unwrap_err();
-        assert!(e.contains("`dispersion.start_offset_m`") && e.contains("approach.start_m[2]"), "{e}");
+        assert!(
+            e.contains("`dispersion.start_offset_m`") && e.contains("approach.start_m[2]"),
+            "{e}"
+        );
         assert!((-limit(&e) - (z - 5.0)).abs() < 1e-5, "{e}");
 
         // each key is fine alone, but not together: a gust of (40, 40) m/s scaled by 1.1 and turned by 30° has a
@@ -1026,7 +1039,10 @@ mod tests {
         d.gust_peak_scale = Some(Dist::Uniform([1.0, 1.1]));
         d.gust_direction_offset_deg = Some(Dist::Uniform([-30.0, 30.0]));
         let e = check_dispersion(&s).unwrap_err();
-        assert!(e.contains("together") && e.contains("wind.gusts[0].peak_mps"), "{e}");
+        assert!(
+            e.contains("together") && e.contains("wind.gusts[0].peak_mps"),
+            "{e}"
+        );
         d_scale_ok(&mut s);
     }
 
@@ -1044,7 +1060,10 @@ mod tests {
         let mut rng = Rng::derive(42, 0);
         let d = s.dispersion.clone().unwrap();
         let onset = d.gust_onset_offset_s.unwrap().sample(&mut rng);
-        assert_eq!(a.wind.gusts[0].start_s, (s.wind.gusts[0].start_s + onset).max(0.0));
+        assert_eq!(
+            a.wind.gusts[0].start_s,
+            (s.wind.gusts[0].start_s + onset).max(0.0)
+        );
         assert_eq!(pa[0], a.wind.gusts[0].start_s);
     }
 }

@@ -150,7 +150,8 @@ impl RenderRequest {
         }
         if self.bench_frames == Some(0) {
             return Err(RenderError::Option(
-                "--bench-frames 0: must be at least 1 (leave it out to draw no extra frames)".into(),
+                "--bench-frames 0: must be at least 1 (leave it out to draw no extra frames)"
+                    .into(),
             ));
         }
         if self.fps == 0 || self.fps > 240 {

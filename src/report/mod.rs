@@ -815,7 +815,10 @@ pub fn write_report(
             source,
         })?;
         let mut moves = Vec::new();
-        let texts = [("report.md", md.as_bytes()), ("report.html", html.as_bytes())];
+        let texts = [
+            ("report.md", md.as_bytes()),
+            ("report.html", html.as_bytes()),
+        ];
         for (name, bytes) in images
             .iter()
             .map(|(n, b)| (n.as_str(), b.as_slice()))
