@@ -104,7 +104,9 @@ impl<'de> Deserialize<'de> for Axes3 {
         impl<'de> serde::de::Visitor<'de> for Visitor {
             type Value = Axes3;
             fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
-                f.write_str("a number (the same on x, y and z) or an array of three numbers [x, y, z]")
+                f.write_str(
+                    "a number (the same on x, y and z) or an array of three numbers [x, y, z]",
+                )
             }
             fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Axes3, E> {
                 Ok(Axes3::Same(v))
@@ -115,7 +117,10 @@ impl<'de> Deserialize<'de> for Axes3 {
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Axes3, E> {
                 Ok(Axes3::Same(v as f64))
             }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Axes3, A::Error> {
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<Axes3, A::Error> {
                 let mut a = [0.0; 3];
                 let mut n = 0usize;
                 while let Some(v) = seq.next_element::<f64>()? {
@@ -812,13 +817,23 @@ fn clip(s: &str, max: usize) -> String {
 /// (which may be megabytes long).
 fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
     let located = |message: &str, span: Option<std::ops::Range<usize>>, path: Option<String>| {
-        let mut out = String::from(if path.is_none() { "TOML syntax error at " } else { "" });
+        let mut out = String::from(if path.is_none() {
+            "TOML syntax error at "
+        } else {
+            ""
+        });
         if let Some(span) = span {
             let start = span.start.min(text.len());
             let before = &text.as_bytes()[..start];
             let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            let line_start = before
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |i| i + 1);
+            let column = String::from_utf8_lossy(&before[line_start..])
+                .chars()
+                .count()
+                + 1;
             out.push_str(&format!("line {line}, column {column}, "));
         } else if path.is_none() {
             out.push_str("an unknown position, ");
@@ -1128,7 +1143,9 @@ impl Scenario {
         }
         if c.range("simulation.log_rate_hz", s.log_rate_hz, 1.0, 10000.0) {
             let ratio = s.physics_rate_hz / s.log_rate_hz;
-            if s.physics_rate_hz.is_finite() && (ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9) {
+            if s.physics_rate_hz.is_finite()
+                && (ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9)
+            {
                 c.errors.push(FieldError {
                     path: "simulation.log_rate_hz".into(),
                     value: fmt_value(s.log_rate_hz),
@@ -1383,14 +1400,22 @@ impl Scenario {
         }
         let td = &self.touchdown;
         if c.positive("touchdown.max_sink_rate_mps", td.max_sink_rate_mps, 20.0)
-            && c.positive("touchdown.crash_sink_rate_mps", td.crash_sink_rate_mps, 100.0)
+            && c.positive(
+                "touchdown.crash_sink_rate_mps",
+                td.crash_sink_rate_mps,
+                100.0,
+            )
             && td.crash_sink_rate_mps <= td.max_sink_rate_mps
         {
             let allowed = format!(
                 "above touchdown.max_sink_rate_mps ({}): the gear fails beyond its hard-landing limit",
                 fmt_value(td.max_sink_rate_mps)
             );
-            c.push("touchdown.crash_sink_rate_mps", td.crash_sink_rate_mps, &allowed);
+            c.push(
+                "touchdown.crash_sink_rate_mps",
+                td.crash_sink_rate_mps,
+                &allowed,
+            );
         }
         if let Some(m) = self.controller.nominal_mass_kg {
             c.positive("controller.nominal_mass_kg", m, 10000.0);
@@ -1497,9 +1522,14 @@ mod tests {
         assert!(err.contains("line 22, column 11"), "{err}");
         assert!(err.contains("expected f64"), "{err}");
         let huge = "x".repeat(5_000_000);
-        let err = parse_error(&PAPER_TOML.replace("mass_kg = 40.0", &format!("mass_kg = \"{huge}\"")));
+        let err =
+            parse_error(&PAPER_TOML.replace("mass_kg = 40.0", &format!("mass_kg = \"{huge}\"")));
         // the message is the parser's words cut at MAX_PARSE_MESSAGE_CHARS, plus the file, position and key
-        assert!(err.len() < MAX_PARSE_MESSAGE_CHARS + 200, "{} bytes", err.len());
+        assert!(
+            err.len() < MAX_PARSE_MESSAGE_CHARS + 200,
+            "{} bytes",
+            err.len()
+        );
         assert!(err.contains("key `uav.mass_kg`"), "{}", &err[..200]);
         let err = parse_error(&format!("name = \"{huge}\nx = 1\n"));
         assert!(err.len() < 400, "a syntax error gave {} bytes", err.len());
@@ -1512,13 +1542,24 @@ mod tests {
         let err = parse_error(&PAPER_TOML.replace("kp = 1.2 ", "kp = [1.2, 1.0] "));
         assert!(err.contains("key `controller.kp`"), "{err}");
         assert!(err.contains("an array of 2 numbers"), "{err}");
-        assert!(err.contains("one number (the same on x, y and z) or an array of three numbers"), "{err}");
+        assert!(
+            err.contains("one number (the same on x, y and z) or an array of three numbers"),
+            "{err}"
+        );
         assert!(!err.contains("untagged"), "{err}");
         let err = parse_error(&PAPER_TOML.replace("kp = 1.2 ", "kp = \"fast\" "));
-        assert!(err.contains("key `controller.kp`") && err.contains("array of three numbers"), "{err}");
-        let ok = Scenario::from_toml_str(&PAPER_TOML.replace("kp = 1.2 ", "kp = [1.2, 1, 2] "), "x.toml").unwrap();
+        assert!(
+            err.contains("key `controller.kp`") && err.contains("array of three numbers"),
+            "{err}"
+        );
+        let ok = Scenario::from_toml_str(
+            &PAPER_TOML.replace("kp = 1.2 ", "kp = [1.2, 1, 2] "),
+            "x.toml",
+        )
+        .unwrap();
         assert_eq!(ok.controller.kp, Axes3::PerAxis([1.2, 1.0, 2.0]));
-        let ok = Scenario::from_toml_str(&PAPER_TOML.replace("kp = 1.2 ", "kp = 2 "), "x.toml").unwrap();
+        let ok =
+            Scenario::from_toml_str(&PAPER_TOML.replace("kp = 1.2 ", "kp = 2 "), "x.toml").unwrap();
         assert_eq!(ok.controller.kp, Axes3::Same(2.0));
     }
 
@@ -1527,10 +1568,16 @@ mod tests {
     fn a_log_rate_that_does_not_divide_the_physics_rate_is_refused() {
         let err = parse_error(&PAPER_TOML.replace("log_rate_hz = 100.0", "log_rate_hz = 300.0"));
         assert!(err.contains("`simulation.log_rate_hz` = 300"), "{err}");
-        assert!(err.contains("whole divisor of simulation.physics_rate_hz (500)"), "{err}");
+        assert!(
+            err.contains("whole divisor of simulation.physics_rate_hz (500)"),
+            "{err}"
+        );
         for ok in ["500.0", "250.0", "1.0"] {
             let text = PAPER_TOML.replace("log_rate_hz = 100.0", &format!("log_rate_hz = {ok}"));
-            assert!(Scenario::from_toml_str(&text, "x.toml").is_ok(), "{ok} Hz refused");
+            assert!(
+                Scenario::from_toml_str(&text, "x.toml").is_ok(),
+                "{ok} Hz refused"
+            );
         }
     }
 
@@ -1541,7 +1588,10 @@ mod tests {
             "max_sink_rate_mps = 3.0\ncrash_sink_rate_mps = 2.0",
         ));
         assert!(err.contains("`touchdown.crash_sink_rate_mps` = 2"), "{err}");
-        assert!(err.contains("above touchdown.max_sink_rate_mps (3)"), "{err}");
+        assert!(
+            err.contains("above touchdown.max_sink_rate_mps (3)"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -337,7 +337,8 @@ impl Sim {
         // A longer flight grows the buffer, up to [`MAX_LOG_SAMPLES`], where the run ends with its reason.
         let nominal_s = (s.nominal_touchdown_s() + s.simulation.post_touchdown_s + 1.0)
             .min(s.simulation.end_time_s);
-        let capacity = ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
+        let capacity =
+            ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
         let stop_at_s = s.simulation.end_time_s;
         let mut sim = Sim {
             kind,

@@ -138,7 +138,9 @@ impl World {
         // rapier clamps every body's speed to 400 m/s by default (a game engine's guard for CCD): a reference flown
         // faster would be flown at 400 m/s without a word. The UAV's speed is the dynamics', and CCD sweeps the
         // whole step, so the clamp is off.
-        physics.integration_parameters.normalized_max_linear_velocity = Real::MAX;
+        physics
+            .integration_parameters
+            .normalized_max_linear_velocity = Real::MAX;
 
         let ship = physics.bodies.insert(
             RigidBodyBuilder::kinematic_position_based()

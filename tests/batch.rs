@@ -1,18 +1,14 @@
 //! Monte-Carlo campaigns from outside, as a user runs them: results independent of the thread count and of
 //! sharding, an interrupted campaign resumed to the same result, an exact replay of one run, clear errors.
 
+mod common;
+
+use common::{bin, read};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_shipland")
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("shipland-batch-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("batch", name)
 }
 
 fn batch(args: &[&str], out: &Path) -> std::process::Output {
@@ -23,10 +19,6 @@ fn batch(args: &[&str], out: &Path) -> std::process::Output {
         .arg(out)
         .output()
         .unwrap()
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 #[test]

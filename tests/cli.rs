@@ -1,20 +1,14 @@
 //! The command line as a user meets it: bad input exits non-zero with a one-paragraph message naming the problem,
 //! no panic, and no output folder left behind; a good run writes both files.
 
+mod common;
+
+use common::{PAPER, bin};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const PAPER: &str = include_str!("../scenarios/paper.toml");
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_shipland")
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("shipland-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("cli", name)
 }
 
 fn run_bad(dir: &Path, case: &str, text: Option<&str>, must_mention: &[&str]) {

@@ -14,7 +14,9 @@ fn fly(s: &Scenario, kind: ControllerKind) -> (Run, Summary) {
 }
 
 fn reason(s: &Summary) -> &str {
-    s.reason.as_deref().unwrap_or_else(|| panic!("{:?} without a reason", s.outcome))
+    s.reason
+        .as_deref()
+        .unwrap_or_else(|| panic!("{:?} without a reason", s.outcome))
 }
 
 /// The approach squeezed into two seconds from `height_m` above the target onto a still deck, without drag, so that
@@ -54,16 +56,27 @@ fn the_sink_rate_at_contact_decides_landed_hard_landing_or_crashed() {
     };
     let landed = with_limits(15.0, 20.0);
     let sink = landed.touchdown.as_ref().unwrap().sink_rate_mps;
-    assert!((8.0..15.0).contains(&sink), "the 20 m dive meets the deck at {sink} m/s");
+    assert!(
+        (8.0..15.0).contains(&sink),
+        "the 20 m dive meets the deck at {sink} m/s"
+    );
     assert_eq!(landed.outcome, Outcome::Landed, "{:?}", landed.reason);
     assert_eq!(landed.reason, None);
 
     let hard = with_limits(8.0, 15.0);
     assert_eq!(hard.outcome, Outcome::HardLanding, "{:?}", hard.reason);
-    assert!(reason(&hard).contains("touchdown.max_sink_rate_mps = 8 m/s"), "{}", reason(&hard));
+    assert!(
+        reason(&hard).contains("touchdown.max_sink_rate_mps = 8 m/s"),
+        "{}",
+        reason(&hard)
+    );
     let crashed = with_limits(5.0, 8.0);
     assert_eq!(crashed.outcome, Outcome::Crashed, "{:?}", crashed.reason);
-    assert!(reason(&crashed).contains("touchdown.crash_sink_rate_mps = 8 m/s"), "{}", reason(&crashed));
+    assert!(
+        reason(&crashed).contains("touchdown.crash_sink_rate_mps = 8 m/s"),
+        "{}",
+        reason(&crashed)
+    );
     // the limits judge the flight, they do not change it
     for s in [&hard, &crashed] {
         assert_eq!(s.touchdown.as_ref().unwrap().sink_rate_mps, sink);
@@ -76,7 +89,11 @@ fn a_150_mps_dive_is_crashed_with_its_reason() {
     let (_, s) = fly(&dive(200.0, 50.0), ControllerKind::SmcDob);
     let td = s.touchdown.as_ref().expect("the dive hits the deck");
     assert!(td.sink_rate_mps > 100.0, "{}", td.sink_rate_mps);
-    assert!(td.position_error_m < 1.0, "the dive hits the target: {}", td.position_error_m);
+    assert!(
+        td.position_error_m < 1.0,
+        "the dive hits the target: {}",
+        td.position_error_m
+    );
     assert_eq!(s.outcome, Outcome::Crashed, "{:?}", s.reason);
     assert!(reason(&s).contains("crash_sink_rate_mps"), "{}", reason(&s));
 }
@@ -111,7 +128,11 @@ fn first_contact_off_the_flight_deck_is_missed_deck() {
     s.simulation.post_touchdown_s = 0.0;
     let (_, sum) = fly(&s, ControllerKind::SmcDob);
     assert_eq!(sum.outcome, Outcome::MissedDeck, "{:?}", sum.reason);
-    assert!(reason(&sum).contains("off the flight deck"), "{}", reason(&sum));
+    assert!(
+        reason(&sum).contains("off the flight deck"),
+        "{}",
+        reason(&sum)
+    );
 }
 
 #[test]
@@ -121,7 +142,11 @@ fn the_fuselage_against_the_hangar_is_crashed() {
     s.ship.target_from_stern_m = [23.5, 0.0];
     let (_, sum) = fly(&s, ControllerKind::SmcDob);
     assert_eq!(sum.outcome, Outcome::Crashed, "{:?}", sum.reason);
-    assert!(reason(&sum).contains("fuselage touched the ship"), "{}", reason(&sum));
+    assert!(
+        reason(&sum).contains("fuselage touched the ship"),
+        "{}",
+        reason(&sum)
+    );
 }
 
 /// The uncompensated law's steady error d/(m K_p K_d) (0.63 m along the glide) is over a 0.5 m limit.
@@ -131,7 +156,11 @@ fn a_tracking_error_past_the_limit_is_diverged() {
     s.simulation.divergence_error_m = 0.5;
     let (_, sum) = fly(&s, ControllerKind::Smc);
     assert_eq!(sum.outcome, Outcome::Diverged, "{:?}", sum.reason);
-    assert!(reason(&sum).contains("simulation.divergence_error_m = 0.5"), "{}", reason(&sum));
+    assert!(
+        reason(&sum).contains("simulation.divergence_error_m = 0.5"),
+        "{}",
+        reason(&sum)
+    );
     assert!(sum.touchdown.is_none());
 }
 
@@ -147,7 +176,11 @@ fn no_contact_by_the_end_time_is_timeout() {
     s.simulation.end_time_s = 60.0;
     let (_, sum) = fly(&s, ControllerKind::Smc);
     assert_eq!(sum.outcome, Outcome::Timeout, "{:?}", sum.reason);
-    assert!(reason(&sum).contains("no contact with the ship by simulation.end_time_s = 60 s"), "{}", reason(&sum));
+    assert!(
+        reason(&sum).contains("no contact with the ship by simulation.end_time_s = 60 s"),
+        "{}",
+        reason(&sum)
+    );
 }
 
 /// rapier's contacts hold the gear on the deck: after impacts up to 28 m/s (CCD on, 500 Hz, 11 cm a step at the
@@ -177,9 +210,15 @@ fn the_gear_does_not_penetrate_the_deck_at_sink_rates_up_to_20_mps() {
             td.sink_rate_mps,
             1e3 * (rest - lowest)
         );
-        assert!(rest.abs() < 2e-3, "at rest the gear stands on the deck: {rest} m");
+        assert!(
+            rest.abs() < 2e-3,
+            "at rest the gear stands on the deck: {rest} m"
+        );
     }
-    assert!(fastest > 20.0, "the fastest dive met the deck at only {fastest} m/s");
+    assert!(
+        fastest > 20.0,
+        "the fastest dive met the deck at only {fastest} m/s"
+    );
 }
 
 /// CCD is on exactly where something could tunnel: within NEAR_SHIP_LENGTHS ship lengths of the target and faster
@@ -200,7 +239,10 @@ fn ccd_switches_on_near_the_ship_when_fast_and_off_elsewhere() {
         if sim.world().uav_ccd() {
             on += 1;
             // the rule is evaluated before the step: allow for one step's motion
-            assert!(d < near_m + 0.1 && v > shipland::sim::CCD_MIN_RELATIVE_SPEED_MPS - 0.2, "t = {t}: {d} m, {v} m/s");
+            assert!(
+                d < near_m + 0.1 && v > shipland::sim::CCD_MIN_RELATIVE_SPEED_MPS - 0.2,
+                "t = {t}: {d} m, {v} m/s"
+            );
         } else if d > near_m + 1.0 {
             off_far += 1;
         }
@@ -218,11 +260,19 @@ fn the_uncompensated_steady_error_is_d_over_m_kp_kd_in_the_full_simulation() {
     let mut s = Scenario::paper();
     s.wind.gusts.clear();
     let (run, _) = fly(&s, ControllerKind::Smc);
-    let (m, kp, kd) = (s.uav.mass_kg, s.controller.kp.to_array(), s.controller.kd.to_array());
+    let (m, kp, kd) = (
+        s.uav.mass_kg,
+        s.controller.kp.to_array(),
+        s.controller.kd.to_array(),
+    );
     let x = run.samples.iter().find(|x| x.t_s >= 14.0).unwrap();
     let d = x.disturbance_n;
     assert!(d.length() > 40.0, "drag {d}");
-    let expected = DVec3::new(d.x / (m * kp[0] * kd[0]), d.y / (m * kp[1] * kd[1]), d.z / (m * kp[2] * kd[2]));
+    let expected = DVec3::new(
+        d.x / (m * kp[0] * kd[0]),
+        d.y / (m * kp[1] * kd[1]),
+        d.z / (m * kp[2] * kd[2]),
+    );
     for i in 0..3 {
         assert!(
             (x.error_m[i] - expected[i]).abs() < 0.01 * expected.length(),
@@ -244,10 +294,19 @@ fn the_force_limit_holds_in_closed_loop() {
     assert!(sum.control.saturated_fraction > 0.0, "{:?}", sum.control);
     let approach = metrics::approach_samples(&run);
     for x in approach {
-        assert!(x.force_applied_n.length() <= limit * (1.0 + 1e-12), "t = {}: {}", x.t_s, x.force_applied_n.length());
+        assert!(
+            x.force_applied_n.length() <= limit * (1.0 + 1e-12),
+            "t = {}: {}",
+            x.t_s,
+            x.force_applied_n.length()
+        );
         if x.saturated {
             assert!(x.force_cmd_n.length() > limit, "t = {}", x.t_s);
         }
     }
-    assert!((sum.control.max_force_n - limit).abs() < 1e-6 * limit, "{}", sum.control.max_force_n);
+    assert!(
+        (sum.control.max_force_n - limit).abs() < 1e-6 * limit,
+        "{}",
+        sum.control.max_force_n
+    );
 }

@@ -30,7 +30,10 @@ fn gust_max(s: &Summary) -> f64 {
     s.tracking
         .gusts
         .iter()
-        .map(|g| g.max_error_m.expect("the approach flies through every gust"))
+        .map(|g| {
+            g.max_error_m
+                .expect("the approach flies through every gust")
+        })
         .fold(0.0, f64::max)
 }
 
@@ -176,7 +179,11 @@ fn physics_rate_is_converged() {
                 "{kind} at {hz} Hz: max tracking error {max_rel} relative to 2 kHz"
             );
             let rms_rel = rel(s.tracking.rms_error_m, reference.tracking.rms_error_m);
-            let bound = if kind == ControllerKind::SmcDob { 0.05 } else { 0.01 };
+            let bound = if kind == ControllerKind::SmcDob {
+                0.05
+            } else {
+                0.01
+            };
             assert!(
                 rms_rel < bound,
                 "{kind} at {hz} Hz: RMS tracking error {rms_rel} relative to 2 kHz"
@@ -200,9 +207,19 @@ fn physics_rate_is_converged() {
 fn gust_windows_are_disjoint_and_their_figures_are_the_logs() {
     for (run, s) in runs() {
         let g = &s.tracking.gusts;
-        assert_eq!((g[0].start_s, g[0].end_s), (15.0, 20.0), "{}", run.controller);
+        assert_eq!(
+            (g[0].start_s, g[0].end_s),
+            (15.0, 20.0),
+            "{}",
+            run.controller
+        );
         // Gust 2: onset 20 s, rise 1 + hold 0.5 + decay 1 s, then metrics::GUST_SETTLE_S
-        assert_eq!((g[1].start_s, g[1].end_s), (20.0, 24.5), "{}", run.controller);
+        assert_eq!(
+            (g[1].start_s, g[1].end_s),
+            (20.0, 24.5),
+            "{}",
+            run.controller
+        );
         let approach = metrics::approach_samples(run);
         for w in g {
             let max = approach

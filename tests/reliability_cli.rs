@@ -4,21 +4,15 @@
 //! stderr; merges of tampered shards; and no folder or temporary file left behind by errors, full disks, signals or
 //! kills.
 
+mod common;
+
+use common::{PAPER, bin, read};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
-const PAPER: &str = include_str!("../scenarios/paper.toml");
-
-fn bin() -> &'static str {
-    env!("CARGO_BIN_EXE_shipland")
-}
-
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("shipland-rel-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("rel", name)
 }
 
 fn batch_cmd(args: &[&str], out: &Path) -> Command {
@@ -32,10 +26,6 @@ fn batch_cmd(args: &[&str], out: &Path) -> Command {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
 /// Runs `shipland ARGS` under bash with a file-size limit of `kib` KiB (writes beyond it fail with EFBIG, as on a

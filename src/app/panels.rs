@@ -195,7 +195,10 @@ fn readouts_ui(ui: &mut egui::Ui, state: &AppState) {
         ui.end_row();
         for g in &s.tracking.gusts {
             ui.label(format!("  in {}", g.name));
-            ui.label(g.max_error_m.map_or("not reached".to_string(), |e| format!("{e:.3} m")));
+            ui.label(
+                g.max_error_m
+                    .map_or("not reached".to_string(), |e| format!("{e:.3} m")),
+            );
             ui.end_row();
         }
     });

@@ -1,0 +1,26 @@
+//! What the command-line test suites share: the binary under test, a fresh scratch folder per test, and the paper
+//! preset's text. Each suite includes it with `mod common;` and uses what it needs.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+/// The paper preset's TOML, as the binary embeds it.
+pub const PAPER: &str = include_str!("../../scenarios/paper.toml");
+
+/// The `shipland` binary cargo built for these tests.
+pub fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_shipland")
+}
+
+/// A new, empty scratch folder `shipland-SUITE-PID-NAME` in the system's temporary folder.
+pub fn scratch(suite: &str, name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("shipland-{suite}-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A file's bytes, or a panic naming it.
+pub fn read(p: &Path) -> Vec<u8> {
+    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
