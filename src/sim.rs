@@ -1,16 +1,17 @@
-//! The fixed-step loop of one landing: ship motion into the world, wind into drag, reference into the controller,
-//! actuator into forces, rapier's step, contacts into touchdown detection and a named outcome.
+//! The fixed-step loop of one landing: ship motion into the world, wind into the vehicle, reference into the
+//! controller, the vehicle's wrench into rapier's step, contacts into touchdown detection and a named outcome.
 //!
-//! Each physics step (500 Hz in the paper preset, 1 kHz in `sea-state-5`): the actuator lag advances, the wind models advance and give the drag force,
-//! the attitude loop gives a torque, the ship's next kinematic pose is set, and rapier steps. Every
-//! `physics_rate / control_rate` steps the controller runs (zero-order hold). Every `physics_rate / log_rate` steps a
-//! [`Sample`] is recorded into a buffer allocated before the loop: no allocation and no I/O in the loop.
+//! Each physics step (500 Hz in the paper preset, 1 kHz in `sea-state-5`): the wind models advance, the vehicle
+//! ([`crate::vehicle::VehicleModel`]) steps with the body's state and the air's velocity and gives the wrench, the
+//! ship's next kinematic pose is set, and rapier steps. Every `physics_rate / control_rate` steps the controller runs
+//! and its command goes to the vehicle (zero-order hold). Every `physics_rate / log_rate` steps a [`Sample`] is
+//! recorded into a buffer reserved before the loop: no I/O in the loop.
 
 use crate::control::{self, ControlInput, ControlOutput, Controller};
 use crate::reference::{RefState, Reference};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::ship::ShipMotion;
-use crate::vehicle::{self, Actuator, UavParams};
+use crate::vehicle::{PointForce, UavParams, VehicleModel};
 use crate::wind::{Wind, WindField};
 use crate::world::{BodyState, World};
 use glam::{DQuat, DVec3, EulerRot};
@@ -231,7 +232,7 @@ pub struct Sim {
     reference: Reference,
     wind: WindField,
     controller: Box<dyn Controller>,
-    actuator: Actuator,
+    vehicle: Box<dyn VehicleModel>,
     world: World,
     dt_s: f64,
     steps_per_control: u64,
@@ -254,7 +255,6 @@ pub struct Sim {
     airborne_since_s: Option<f64>,
     bounces: u32,
     finished: bool,
-    desired_attitude: DQuat,
 }
 
 impl Sim {
@@ -298,14 +298,14 @@ impl Sim {
         // drag it meets there. The controller starts from that trim (an observer's estimate at the drag, an
         // integrator at the state that cancels it), and the propulsion already applies the first command, so the
         // run starts without a transient and the tracking error measures the gusts.
+        let mut vehicle: Box<dyn VehicleModel> = Box::new(PointForce::new(
+            &params,
+            s.simulation.gravity_mps2,
+            dt_s,
+            ship.heading_rad(),
+        ));
         let wind0_mps = wind.velocity_mps(0.0, uav0.position_m);
-        let drag0_n = vehicle::drag_force_n(
-            uav0.world_from_body,
-            uav0.velocity_mps,
-            wind0_mps,
-            params.drag_area_m2,
-            s.simulation.air_density_kgpm3,
-        );
+        let drag0_n = vehicle.aero_force_n(&uav0, wind0_mps, s.simulation.air_density_kgpm3);
         controller.trim(drag0_n);
         let weight0_n = DVec3::new(0.0, 0.0, params.mass_kg * s.simulation.gravity_mps2);
         let first = controller.update(&ControlInput {
@@ -315,14 +315,7 @@ impl Sim {
             reference: r0.jet,
             applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
         });
-        let mut actuator = Actuator::new(
-            params.max_control_force_n,
-            params.actuator_time_constant_s,
-            dt_s,
-            DVec3::ZERO,
-        );
-        actuator.command(first.force_cmd_n);
-        actuator.applied_n = actuator.saturated_cmd_n;
+        vehicle.trim(first.force_cmd_n);
         let st0 = ship.state(0.0);
         let world = World::new(
             s.simulation.gravity_mps2,
@@ -347,7 +340,7 @@ impl Sim {
             reference,
             wind,
             controller,
-            actuator,
+            vehicle,
             world,
             dt_s,
             steps_per_control,
@@ -370,16 +363,13 @@ impl Sim {
             airborne_since_s: None,
             bounces: 0,
             finished: false,
-            desired_attitude,
             scenario: s,
         };
         let uav = sim.world.uav();
         sim.last_wind_mps = sim.wind.velocity_mps(0.0, uav.position_m);
-        sim.last_drag_n = vehicle::drag_force_n(
-            uav.world_from_body,
-            uav.velocity_mps,
+        sim.last_drag_n = sim.vehicle.aero_force_n(
+            &uav,
             sim.last_wind_mps,
-            sim.params.drag_area_m2,
             sim.scenario.simulation.air_density_kgpm3,
         );
         sim.record(uav);
@@ -444,7 +434,7 @@ impl Sim {
             let applied_mean = if self.applied_count > 0 {
                 self.applied_sum_n / self.applied_count as f64
             } else {
-                self.actuator.applied_n
+                self.vehicle.propulsion_n()
             };
             self.applied_sum_n = DVec3::ZERO;
             self.applied_count = 0;
@@ -471,43 +461,25 @@ impl Sim {
                         reference: self.last_ref.jet,
                         applied_force_n: applied_mean,
                     });
-                    self.actuator.command(self.last_control.force_cmd_n);
+                    self.vehicle.command(self.last_control.force_cmd_n);
                 }
                 Mode::Touchdown => {
-                    let weight = self.params.mass_kg * self.scenario.simulation.gravity_mps2;
-                    self.last_control.force_cmd_n =
-                        DVec3::Z * weight * self.params.touchdown_thrust_fraction;
-                    self.actuator.command(self.last_control.force_cmd_n);
+                    self.last_control.force_cmd_n = self.vehicle.touch_down();
                 }
             }
         }
 
-        let applied = self.actuator.step();
-        self.applied_sum_n += applied;
-        self.applied_count += 1;
-
         let v_air = uav.velocity_mps - self.last_wind_mps;
         self.wind.advance_air(t, self.dt_s, uav.position_m, v_air);
         let wind = self.wind.velocity_mps(t, uav.position_m);
-        let drag = vehicle::drag_force_n(
-            uav.world_from_body,
-            uav.velocity_mps,
-            wind,
-            self.params.drag_area_m2,
-            self.scenario.simulation.air_density_kgpm3,
-        );
+        let out = self
+            .vehicle
+            .step(&uav, wind, self.scenario.simulation.air_density_kgpm3);
+        self.applied_sum_n += out.propulsion_n;
+        self.applied_count += 1;
         self.last_wind_mps = wind;
-        self.last_drag_n = drag;
-        let torque = match self.mode {
-            Mode::Approach => vehicle::attitude_torque_nm(
-                &self.params,
-                uav.world_from_body,
-                uav.angvel_radps,
-                self.desired_attitude,
-            ),
-            Mode::Touchdown => DVec3::ZERO,
-        };
-        self.world.set_uav_wrench(applied + drag, torque);
+        self.last_drag_n = out.aero_n;
+        self.world.set_uav_wrench(out.force_n, out.torque_nm);
         // Farther from the deck target than the ship is long (plus [`PARK_MARGIN_M`]), nothing of the UAV can touch
         // any part of the ship: the ship body is parked (not moved, so rapier skips its updates) and its pose is not
         // even computed. Nearer, it moves every step with the analytic motion, and the UAV has continuous collision
@@ -719,9 +691,7 @@ impl Sim {
         self.mode = Mode::Touchdown;
         self.in_contact = true;
         self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;
-        let weight = self.params.mass_kg * self.scenario.simulation.gravity_mps2;
-        self.actuator
-            .command(DVec3::Z * weight * self.params.touchdown_thrust_fraction);
+        self.vehicle.touch_down();
     }
 
     fn record(&mut self, uav: BodyState) {
@@ -751,8 +721,8 @@ impl Sim {
                 .disturbance_estimate_n
                 .unwrap_or(DVec3::ZERO),
             force_cmd_n: self.last_control.force_cmd_n,
-            force_applied_n: self.actuator.applied_n,
-            saturated: self.actuator.saturated,
+            force_applied_n: self.vehicle.propulsion_n(),
+            saturated: self.vehicle.saturated(),
             sliding_surface_mps: self.last_control.sliding_surface_mps,
             deck_target_m: st.target.p,
             deck_roll_deg: st.roll_rad.to_degrees(),

@@ -1,0 +1,184 @@
+//! The paper's vehicle: a body pushed by a world-frame force. Its propulsion follows the command through a
+//! first-order lag with a saturation of the force's norm; quadratic drag acts on the air-relative velocity per body
+//! axis; an attitude PD loop holds the body level on the ship's heading; at first contact the thrust goes to
+//! `uav.touchdown_thrust_fraction` of the weight and the attitude loop lets go.
+
+use super::{ControlAbstraction, UavParams, VehicleModel, VehicleStep, drag_force_n};
+use crate::world::BodyState;
+use glam::{DQuat, DVec3};
+
+/// The point-force vehicle (`uav.kind = "point-force"`, the paper's model).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointForce {
+    params: UavParams,
+    actuator: Actuator,
+    world_from_desired: DQuat,
+    touchdown_thrust_n: DVec3,
+    touched_down: bool,
+}
+
+impl PointForce {
+    /// The vehicle of `params` under gravity `gravity_mps2`, stepped every `dt_s`, held level on `heading_rad`.
+    pub fn new(params: &UavParams, gravity_mps2: f64, dt_s: f64, heading_rad: f64) -> PointForce {
+        PointForce {
+            actuator: Actuator::new(
+                params.max_control_force_n,
+                params.actuator_time_constant_s,
+                dt_s,
+                DVec3::ZERO,
+            ),
+            world_from_desired: DQuat::from_rotation_z(heading_rad),
+            touchdown_thrust_n: DVec3::Z
+                * (params.mass_kg * gravity_mps2)
+                * params.touchdown_thrust_fraction,
+            touched_down: false,
+            params: params.clone(),
+        }
+    }
+}
+
+impl VehicleModel for PointForce {
+    fn control_abstraction(&self) -> ControlAbstraction {
+        ControlAbstraction::WorldForce
+    }
+
+    fn trim(&mut self, force_cmd_n: DVec3) {
+        self.actuator.command(force_cmd_n);
+        self.actuator.applied_n = self.actuator.saturated_cmd_n;
+    }
+
+    fn command(&mut self, force_cmd_n: DVec3) {
+        self.actuator.command(force_cmd_n);
+    }
+
+    fn touch_down(&mut self) -> DVec3 {
+        self.touched_down = true;
+        self.actuator.command(self.touchdown_thrust_n);
+        self.touchdown_thrust_n
+    }
+
+    fn aero_force_n(&self, body: &BodyState, wind_mps: DVec3, air_density_kgpm3: f64) -> DVec3 {
+        drag_force_n(
+            body.world_from_body,
+            body.velocity_mps,
+            wind_mps,
+            self.params.drag_area_m2,
+            air_density_kgpm3,
+        )
+    }
+
+    fn step(&mut self, body: &BodyState, wind_mps: DVec3, air_density_kgpm3: f64) -> VehicleStep {
+        let propulsion_n = self.actuator.step();
+        let aero_n = self.aero_force_n(body, wind_mps, air_density_kgpm3);
+        let torque_nm = if self.touched_down {
+            DVec3::ZERO
+        } else {
+            attitude_torque_nm(
+                &self.params,
+                body.world_from_body,
+                body.angvel_radps,
+                self.world_from_desired,
+            )
+        };
+        VehicleStep {
+            force_n: propulsion_n + aero_n,
+            torque_nm,
+            propulsion_n,
+            aero_n,
+        }
+    }
+
+    fn propulsion_n(&self) -> DVec3 {
+        self.actuator.applied_n
+    }
+
+    fn saturated(&self) -> bool {
+        self.actuator.saturated
+    }
+}
+
+/// First-order actuator lag with saturation of the command's norm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Actuator {
+    max_force_n: f64,
+    alpha: f64,
+    /// The force the propulsion applies now.
+    pub applied_n: DVec3,
+    /// The last command after saturation.
+    pub saturated_cmd_n: DVec3,
+    /// Whether the last command was clipped.
+    pub saturated: bool,
+}
+
+impl Actuator {
+    /// An actuator stepped every `dt_s`, starting at `initial_n`.
+    pub fn new(max_force_n: f64, time_constant_s: f64, dt_s: f64, initial_n: DVec3) -> Actuator {
+        let alpha = if time_constant_s > 0.0 {
+            1.0 - (-dt_s / time_constant_s).exp()
+        } else {
+            1.0
+        };
+        Actuator {
+            max_force_n,
+            alpha,
+            applied_n: initial_n,
+            saturated_cmd_n: initial_n,
+            saturated: false,
+        }
+    }
+
+    /// Sets a new command (held until the next one).
+    pub fn command(&mut self, cmd_n: DVec3) {
+        let norm = cmd_n.length();
+        self.saturated = norm > self.max_force_n;
+        self.saturated_cmd_n = if self.saturated {
+            cmd_n * (self.max_force_n / norm)
+        } else {
+            cmd_n
+        };
+    }
+
+    /// Advances the lag by one physics step (exact discretisation for a held command).
+    pub fn step(&mut self) -> DVec3 {
+        self.applied_n += self.alpha * (self.saturated_cmd_n - self.applied_n);
+        self.applied_n
+    }
+}
+
+/// Torque (world frame) of the attitude PD loop that drives `world_from_body` to `desired` (level, on a heading).
+pub fn attitude_torque_nm(
+    p: &UavParams,
+    world_from_body: DQuat,
+    angvel_world: DVec3,
+    desired: DQuat,
+) -> DVec3 {
+    let mut q_err = desired.inverse() * world_from_body;
+    if q_err.w < 0.0 {
+        q_err = -q_err;
+    }
+    let theta_body = q_err.to_scaled_axis();
+    let omega_body = world_from_body.inverse() * angvel_world;
+    let wn = p.attitude_wn_radps;
+    let torque_body =
+        -p.inertia_kgm2 * (wn * wn * theta_body + 2.0 * p.attitude_zeta * wn * omega_body);
+    world_from_body * torque_body
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn actuator_lag_is_first_order_and_saturates() {
+        let mut a = Actuator::new(100.0, 0.05, 0.001, DVec3::ZERO);
+        a.command(DVec3::new(50.0, 0.0, 0.0));
+        for _ in 0..50 {
+            a.step();
+        }
+        // after one time constant: 1 − e^−1
+        assert!((a.applied_n.x - 50.0 * (1.0 - (-1.0f64).exp())).abs() < 1e-9);
+        a.command(DVec3::new(300.0, 400.0, 0.0));
+        assert!(a.saturated);
+        assert!((a.saturated_cmd_n.length() - 100.0).abs() < 1e-9);
+    }
+}
