@@ -310,3 +310,45 @@ fn the_force_limit_holds_in_closed_loop() {
         sum.control.max_force_n
     );
 }
+
+/// The bounce count against the condition for a deck to throw off what sits on it: with the thrust at a fraction f of
+/// the weight after touchdown, the UAV presses on the deck with g (1 − f), and a deck heaving as A sin ωt leaves it
+/// behind near each crest exactly when A ω² > g (1 − f). The paper's heave (A = 0.75 m, T = 8 s) has A ω² = 0.463
+/// m/s²: at f = 0.95 (0.490 m/s², 6 % above it) the UAV never leaves the deck; at f = 0.96 (0.392 m/s²) it does once a
+/// heave period, 3 or 4 times in the 30 s after touchdown (3.75 periods). Pitch, roll and drag are off so that the
+/// deck point moves with the heave alone.
+#[test]
+fn the_uav_bounces_once_a_heave_period_exactly_when_the_deck_outruns_gravity() {
+    let bounces = |fraction: f64| {
+        let mut s = Scenario::paper();
+        s.uav.touchdown_thrust_fraction = fraction;
+        s.ship.motion.pitch.clear();
+        s.ship.motion.roll.clear();
+        s.simulation.air_density_kgpm3 = 0.0;
+        s.simulation.post_touchdown_s = 30.0;
+        s.simulation.end_time_s = 90.0;
+        let h = &s.ship.motion.heave[0];
+        let a_omega2 = h.amplitude_m * (std::f64::consts::TAU / h.period_s).powi(2);
+        let g_eff = s.simulation.gravity_mps2 * (1.0 - fraction);
+        let (_, sum) = fly(&s, ControllerKind::SmcDob);
+        assert_eq!(
+            sum.outcome,
+            Outcome::Landed,
+            "f = {fraction}: {:?}",
+            sum.reason
+        );
+        (sum.touchdown.unwrap().bounces, a_omega2, g_eff)
+    };
+    let (n, a_omega2, g_eff) = bounces(0.95);
+    assert!(g_eff > a_omega2);
+    assert_eq!(
+        n, 0,
+        "A ω² = {a_omega2} < g(1 − f) = {g_eff}: the deck never throws the UAV off"
+    );
+    let (n, a_omega2, g_eff) = bounces(0.96);
+    assert!(g_eff < a_omega2);
+    assert!(
+        (3..=4).contains(&n),
+        "A ω² = {a_omega2} > g(1 − f) = {g_eff}: {n} bounces in 3.75 heave periods"
+    );
+}

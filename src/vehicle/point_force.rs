@@ -181,4 +181,62 @@ mod tests {
         assert!(a.saturated);
         assert!((a.saturated_cmd_n.length() - 100.0).abs() < 1e-9);
     }
+
+    fn paper_vehicle() -> (UavParams, PointForce) {
+        let mut c = crate::scenario::Scenario::paper().uav;
+        c.touchdown_thrust_fraction = 0.5;
+        let p = UavParams::from_config(&c);
+        let v = PointForce::new(&p, 9.80665, 0.002, 0.0);
+        (p, v)
+    }
+
+    /// The wrench is propulsion plus drag; a rolled body gets the PD loop's restoring torque −J ω_n² θ about its
+    /// axis, and none once touched down.
+    #[test]
+    fn the_wrench_is_propulsion_plus_drag_and_the_attitude_loop_lets_go_at_touchdown() {
+        let (p, mut v) = paper_vehicle();
+        v.trim(DVec3::new(10.0, 0.0, 392.0));
+        let body = BodyState {
+            position_m: DVec3::ZERO,
+            velocity_mps: DVec3::new(30.0, 0.0, 0.0),
+            world_from_body: DQuat::from_rotation_x(0.1),
+            angvel_radps: DVec3::ZERO,
+        };
+        let out = v.step(&body, DVec3::new(-5.0, 0.0, 0.0), 1.225);
+        assert_eq!(out.force_n, out.propulsion_n + out.aero_n);
+        assert_eq!(out.propulsion_n, DVec3::new(10.0, 0.0, 392.0));
+        let expected_x = -p.inertia_kgm2.x * p.attitude_wn_radps.powi(2) * 0.1;
+        assert!(
+            (out.torque_nm.x - expected_x).abs() < 1e-9 * expected_x.abs(),
+            "{}",
+            out.torque_nm
+        );
+        assert_eq!(v.touch_down(), DVec3::Z * 40.0 * 9.80665 * 0.5);
+        assert_eq!(v.step(&body, DVec3::ZERO, 1.225).torque_nm, DVec3::ZERO);
+    }
+
+    /// After touchdown the propulsion goes from the trim to the touchdown thrust as 1 − e^(−t/τ), exactly at every
+    /// step (the lag is discretised exactly for a held command).
+    #[test]
+    fn the_thrust_falls_to_its_touchdown_setting_with_the_propulsion_lag() {
+        let (p, mut v) = paper_vehicle();
+        let f0 = DVec3::new(0.0, 0.0, 400.0);
+        v.trim(f0);
+        let f1 = v.touch_down();
+        let body = BodyState {
+            position_m: DVec3::ZERO,
+            velocity_mps: DVec3::ZERO,
+            world_from_body: DQuat::IDENTITY,
+            angvel_radps: DVec3::ZERO,
+        };
+        for k in 1..=100 {
+            let got = v.step(&body, DVec3::ZERO, 0.0).propulsion_n;
+            let t = k as f64 * 0.002;
+            let expected = f1 + (f0 - f1) * (-t / p.actuator_time_constant_s).exp();
+            assert!(
+                (got - expected).length() < 1e-9,
+                "t = {t}: {got} vs {expected}"
+            );
+        }
+    }
 }
