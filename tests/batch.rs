@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{bin, read};
+use common::{batch_merge, bin, read};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -57,13 +57,7 @@ fn threads_shards_and_resume_give_identical_results() {
         shards.push(dir);
     }
     let merged = d.join("merged");
-    let o = Command::new(bin())
-        .arg("batch-merge")
-        .args(&shards)
-        .arg("--out")
-        .arg(&merged)
-        .output()
-        .unwrap();
+    let o = batch_merge(&shards, &merged);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     for f in ["aggregate.json", "runs.csv", "campaign.json"] {
         assert_eq!(
@@ -73,13 +67,7 @@ fn threads_shards_and_resume_give_identical_results() {
         );
     }
     // merging only two of three shards is an error that says what is missing
-    let o = Command::new(bin())
-        .arg("batch-merge")
-        .args(&shards[..2])
-        .arg("--out")
-        .arg(d.join("bad"))
-        .output()
-        .unwrap();
+    let o = batch_merge(&shards[..2], &d.join("bad"));
     assert!(!o.status.success());
     assert!(
         String::from_utf8_lossy(&o.stderr).contains("missing"),

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{PAPER, bin, read};
+use common::{PAPER, batch_merge, bin, read};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
@@ -383,13 +383,7 @@ fn merge_and_resume_refuse_rows_that_do_not_belong() {
     for (name, text, must) in tampered {
         std::fs::write(&csv, &text).unwrap();
         let merged = d.join(format!("merged-{name}"));
-        let o = Command::new(bin())
-            .arg("batch-merge")
-            .args(&shards)
-            .arg("--out")
-            .arg(&merged)
-            .output()
-            .unwrap();
+        let o = batch_merge(&shards, &merged);
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{name}: {e}");
         assert!(

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
 
 /// The paper preset's TOML, as the binary embeds it.
 pub const PAPER: &str = include_str!("../../scenarios/paper.toml");
@@ -23,4 +24,15 @@ pub fn scratch(suite: &str, name: &str) -> PathBuf {
 /// A file's bytes, or a panic naming it.
 pub fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// `shipland batch-merge SHARD... --out OUT`, run to its end.
+pub fn batch_merge(shards: &[PathBuf], out: &Path) -> Output {
+    Command::new(bin())
+        .arg("batch-merge")
+        .args(shards)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
 }
