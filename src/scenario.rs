@@ -897,6 +897,17 @@ impl Checker {
         }
         ok
     }
+    /// Records an error unless `rate_hz` is a whole divisor of `physics_rate_hz` (`why` ends the message).
+    fn divides_physics_rate(&mut self, path: &str, rate_hz: f64, physics_rate_hz: f64, why: &str) {
+        let ratio = physics_rate_hz / rate_hz;
+        if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 {
+            let allowed = format!(
+                "a whole divisor of simulation.physics_rate_hz ({}){why}",
+                fmt_value(physics_rate_hz)
+            );
+            self.push(path, rate_hz, &allowed);
+        }
+    }
     fn vec3(&mut self, path: &str, v: [f64; 3], lo: f64, hi: f64) {
         for (i, x) in v.iter().enumerate() {
             self.range(&format!("{path}[{i}]"), *x, lo, hi);
@@ -1129,32 +1140,22 @@ impl Scenario {
             20000.0,
         );
         if c.errors.is_empty() {
-            let ratio = s.physics_rate_hz / s.control_rate_hz;
-            if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 {
-                c.errors.push(FieldError {
-                    path: "simulation.control_rate_hz".into(),
-                    value: fmt_value(s.control_rate_hz),
-                    allowed: format!(
-                        "a whole divisor of simulation.physics_rate_hz ({})",
-                        fmt_value(s.physics_rate_hz)
-                    ),
-                });
-            }
+            c.divides_physics_rate(
+                "simulation.control_rate_hz",
+                s.control_rate_hz,
+                s.physics_rate_hz,
+                "",
+            );
         }
-        if c.range("simulation.log_rate_hz", s.log_rate_hz, 1.0, 10000.0) {
-            let ratio = s.physics_rate_hz / s.log_rate_hz;
-            if s.physics_rate_hz.is_finite()
-                && (ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9)
-            {
-                c.errors.push(FieldError {
-                    path: "simulation.log_rate_hz".into(),
-                    value: fmt_value(s.log_rate_hz),
-                    allowed: format!(
-                        "a whole divisor of simulation.physics_rate_hz ({}), so that every row is a physics step",
-                        fmt_value(s.physics_rate_hz)
-                    ),
-                });
-            }
+        if c.range("simulation.log_rate_hz", s.log_rate_hz, 1.0, 10000.0)
+            && s.physics_rate_hz.is_finite()
+        {
+            c.divides_physics_rate(
+                "simulation.log_rate_hz",
+                s.log_rate_hz,
+                s.physics_rate_hz,
+                ", so that every row is a physics step",
+            );
         }
         c.range("simulation.end_time_s", s.end_time_s, 1.0, 3600.0);
         c.range("simulation.post_touchdown_s", s.post_touchdown_s, 0.0, 60.0);
