@@ -9,12 +9,12 @@
 
 use crate::control::{self, ControlInput, ControlOutput, Controller};
 use crate::reference::{RefState, Reference};
-use crate::scenario::{ControllerKind, Scenario};
+use crate::scenario::{ControllerKind, Scenario, VehicleKind};
 use crate::ship::ShipMotion;
-use crate::vehicle::{PointForce, UavParams, VehicleModel};
+use crate::vehicle::{AirData, DeckUnder, Multirotor, PointForce, UavParams, VehicleModel};
 use crate::wind::{Wind, WindField};
 use crate::world::{BodyState, World};
-use glam::{DQuat, DVec3, EulerRot};
+use glam::{DQuat, DVec2, DVec3, EulerRot};
 use serde::Serialize;
 
 /// How a run ended.
@@ -181,6 +181,10 @@ pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
 /// its reason: lower `simulation.log_rate_hz` or `simulation.end_time_s`.
 pub const MAX_LOG_SAMPLES: usize = 10_000_000;
 
+/// Fixed-point passes of the trim between drag and attitude (a tilted multirotor's drag moves its trim tilt by
+/// under 0.1° after three).
+pub const TRIM_PASSES: usize = 4;
+
 /// A loss of contact shorter than this is contact chatter, not a bounce.
 pub const BOUNCE_MIN_S: f64 = 0.02;
 
@@ -298,16 +302,44 @@ impl Sim {
         // drag it meets there. The controller starts from that trim (an observer's estimate at the drag, an
         // integrator at the state that cancels it), and the propulsion already applies the first command, so the
         // run starts without a transient and the tracking error measures the gusts.
-        let mut vehicle: Box<dyn VehicleModel> = Box::new(PointForce::new(
-            &params,
-            s.simulation.gravity_mps2,
-            dt_s,
-            ship.heading_rad(),
-        ));
-        let wind0_mps = wind.velocity_mps(0.0, uav0.position_m);
-        let drag0_n = vehicle.aero_force_n(&uav0, wind0_mps, s.simulation.air_density_kgpm3);
-        controller.trim(drag0_n);
+        let mut vehicle: Box<dyn VehicleModel> = match (s.uav.kind, &s.uav.multirotor) {
+            (VehicleKind::Multirotor, Some(m)) => Box::new(
+                Multirotor::new(
+                    &params,
+                    m,
+                    s.simulation.gravity_mps2,
+                    dt_s,
+                    ship.heading_rad(),
+                )
+                .map_err(|e| SimError::Invalid(format!("uav.multirotor.rotors: {e}")))?,
+            ),
+            _ => Box::new(PointForce::new(
+                &params,
+                s.simulation.gravity_mps2,
+                dt_s,
+                ship.heading_rad(),
+            )),
+        };
+        let air0 = AirData {
+            wind_mps: wind.velocity_mps(0.0, uav0.position_m),
+            density_kgpm3: s.simulation.air_density_kgpm3,
+            deck: None,
+        };
+        // The attitude of steady flight depends on the drag, and the drag on the attitude: a few fixed-point passes
+        // on the force that holds the reference's acceleration against weight and drag (a level point-force body
+        // needs none: its attitude does not depend on the force).
         let weight0_n = DVec3::new(0.0, 0.0, params.mass_kg * s.simulation.gravity_mps2);
+        let mut uav0 = uav0;
+        for _ in 0..TRIM_PASSES {
+            let drag_n = vehicle.aero_force_n(&uav0, &air0);
+            let attitude = vehicle.trim(weight0_n - drag_n + params.mass_kg * r0.jet.a);
+            if attitude == uav0.world_from_body {
+                break;
+            }
+            uav0.world_from_body = attitude;
+        }
+        let drag0_n = vehicle.aero_force_n(&uav0, &air0);
+        controller.trim(drag0_n);
         let first = controller.update(&ControlInput {
             t_s: 0.0,
             position_m: uav0.position_m,
@@ -315,7 +347,7 @@ impl Sim {
             reference: r0.jet,
             applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
         });
-        vehicle.trim(first.force_cmd_n);
+        uav0.world_from_body = vehicle.trim(first.force_cmd_n);
         let st0 = ship.state(0.0);
         let world = World::new(
             s.simulation.gravity_mps2,
@@ -369,8 +401,11 @@ impl Sim {
         sim.last_wind_mps = sim.wind.velocity_mps(0.0, uav.position_m);
         sim.last_drag_n = sim.vehicle.aero_force_n(
             &uav,
-            sim.last_wind_mps,
-            sim.scenario.simulation.air_density_kgpm3,
+            &AirData {
+                wind_mps: sim.last_wind_mps,
+                density_kgpm3: sim.scenario.simulation.air_density_kgpm3,
+                deck: None,
+            },
         );
         sim.record(uav);
         Ok(sim)
@@ -410,6 +445,17 @@ impl Sim {
     fn deck_frame(&self, t: f64, p_world: DVec3) -> DVec3 {
         let st = self.ship.state(t);
         st.world_from_ship.inverse() * (p_world - st.origin_m) - self.ship.geometry.target_ship_m
+    }
+
+    /// The flight deck's surface at ship state `st`, for the vehicle's ground effect.
+    fn deck_under(&self, st: &crate::ship::ShipState) -> DeckUnder {
+        let d = &self.ship.geometry.parts[0];
+        let top_ship = d.center_m + DVec3::Z * d.half_extents_m.z;
+        DeckUnder {
+            centre_m: st.origin_m + st.world_from_ship * top_ship,
+            world_from_deck: st.world_from_ship,
+            half_size_m: DVec2::new(d.half_extents_m.x, d.half_extents_m.y),
+        }
     }
 
     fn gear_centre(&self, uav: &BodyState) -> DVec3 {
@@ -472,10 +518,23 @@ impl Sim {
         let v_air = uav.velocity_mps - self.last_wind_mps;
         self.wind.advance_air(t, self.dt_s, uav.position_m, v_air);
         let wind = self.wind.velocity_mps(t, uav.position_m);
-        let out = self
-            .vehicle
-            .step(&uav, wind, self.scenario.simulation.air_density_kgpm3);
-        self.applied_sum_n += out.propulsion_n;
+        let mean = self.ship.target_mean(t);
+        let far = (uav.position_m - mean.p).length() > self.ship.geometry.length_m + PARK_MARGIN_M;
+        let (now_ship, next_ship) = if far {
+            (None, None)
+        } else {
+            (
+                Some(self.ship.state(t)),
+                Some(self.ship.state(t + self.dt_s)),
+            )
+        };
+        let air = AirData {
+            wind_mps: wind,
+            density_kgpm3: self.scenario.simulation.air_density_kgpm3,
+            deck: now_ship.map(|st| self.deck_under(&st)),
+        };
+        let out = self.vehicle.step(&uav, &air);
+        self.applied_sum_n += out.measured_propulsion_n;
         self.applied_count += 1;
         self.last_wind_mps = wind;
         self.last_drag_n = out.aero_n;
@@ -486,13 +545,7 @@ impl Sim {
         // detection where something could tunnel: within [`NEAR_SHIP_LENGTHS`] ship lengths and faster than
         // [`CCD_MIN_RELATIVE_SPEED_MPS`] relative to the deck (rapier's sweeps cost a sixth of a step; slower
         // bodies move less than a tenth of a gear foot's radius per step, which the discrete contacts catch).
-        let mean = self.ship.target_mean(t);
-        let far = (uav.position_m - mean.p).length() > self.ship.geometry.length_m + PARK_MARGIN_M;
-        let near = if far {
-            self.world.park_ship();
-            false
-        } else {
-            let (now, next) = (self.ship.state(t), self.ship.state(t + self.dt_s));
+        let near = if let (Some(now), Some(next)) = (now_ship, next_ship) {
             self.world.move_ship(
                 (now.origin_m, now.world_from_ship),
                 (next.origin_m, next.world_from_ship),
@@ -500,6 +553,9 @@ impl Sim {
             (uav.position_m - next.target.p).length()
                 < NEAR_SHIP_LENGTHS * self.ship.geometry.length_m
                 && (uav.velocity_mps - next.target.v).length() > CCD_MIN_RELATIVE_SPEED_MPS
+        } else {
+            self.world.park_ship();
+            false
         };
         self.world.set_uav_ccd(near);
         self.world.step();

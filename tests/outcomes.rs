@@ -30,7 +30,7 @@ fn dive(height_m: f64, physics_rate_hz: f64) -> Scenario {
     sim.air_density_kgpm3 = 0.0;
     sim.divergence_error_m = 1e4;
     sim.end_time_s = 20.0;
-    s.uav.max_control_force_n = 450.0;
+    s.uav.max_control_force_n = Some(450.0);
     let a = &mut s.approach;
     a.glide_duration_s = 1.0;
     a.decel_duration_s = 0.5;
@@ -289,7 +289,7 @@ fn the_uncompensated_steady_error_is_d_over_m_kp_kd_in_the_full_simulation() {
 fn the_force_limit_holds_in_closed_loop() {
     let mut s = Scenario::paper();
     let limit = 440.0;
-    s.uav.max_control_force_n = limit;
+    s.uav.max_control_force_n = Some(limit);
     let (run, sum) = fly(&s, ControllerKind::SmcDob);
     assert!(sum.control.saturated_fraction > 0.0, "{:?}", sum.control);
     let approach = metrics::approach_samples(&run);

@@ -74,7 +74,7 @@ impl RunView {
         let run = sim::run(scenario, kind).map_err(|e| RerunError::Sim(e.to_string()))?;
         let summary = metrics::summarize(&run, scenario.simulation.seed);
         let scene = Scene::from_run(scenario, &run);
-        let plots = PlotData::of(&run, scenario.uav.max_control_force_n);
+        let plots = PlotData::of(&run, scenario.uav.force_limit_n());
         let gust_windows_s = metrics::gust_windows(&run.gusts)
             .into_iter()
             .map(|w| (w.name, w.start_s, w.end_s))

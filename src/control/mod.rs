@@ -6,10 +6,12 @@
 //! Controllers see only what a flight computer has: time, the measured position and velocity, the reference, and the
 //! force its own propulsion applied over the last interval. They know nothing of the wind model or of rapier.
 
+pub mod attitude;
 mod observer;
 mod pid;
 mod smc;
 
+pub use attitude::{AttitudeCommand, GeometricAttitude};
 pub use observer::DisturbanceObserver;
 pub use pid::PidController;
 pub use smc::SmcController;

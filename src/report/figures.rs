@@ -372,7 +372,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
 /// `control_force.png`: applied force per axis, the commanded force of the main run, and the norms with the limit.
 pub fn control_force(scenario: &Scenario, runs: &[ControllerRun]) -> TimeSeriesFigure {
     let main = main_run(runs);
-    let limit = scenario.uav.max_control_force_n;
+    let limit = scenario.uav.force_limit_n();
     let mut panels = Vec::new();
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         let mut series: Vec<Series> = runs
@@ -439,10 +439,14 @@ pub fn control_force(scenario: &Scenario, runs: &[ControllerRun]) -> TimeSeriesF
             .legend(Legend::LowerLeft),
     );
     TimeSeriesFigure {
-        title: format!(
-            "Control force: commanded (before saturation) and applied (after saturation and {:.0} ms lag), world frame",
-            1000.0 * scenario.uav.actuator_time_constant_s
-        ),
+        title: match scenario.uav.actuator_time_constant_s {
+            Some(tau) => format!(
+                "Control force: commanded (before saturation) and applied (after saturation and {:.0} ms lag), world frame",
+                1000.0 * tau
+            ),
+            None => "Control force: commanded and produced by the rotors (through attitude and motor lag), world frame"
+                .to_string(),
+        },
         x_range: Some((0.0, t1)),
         panels,
         windows: gust_windows(runs),

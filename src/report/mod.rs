@@ -492,13 +492,26 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
             .join(" + ")
     };
     let c = &scenario.controller;
+    let u = &scenario.uav;
+    let vehicle = match (&u.multirotor, u.actuator_time_constant_s) {
+        (Some(m), _) => format!(
+            "multirotor of {} rotors, top thrust {:.0} N, motor lag {:.3} s, tilt limit {:.0}°",
+            m.rotors.len(),
+            m.max_thrust_n(),
+            m.motor_time_constant_s,
+            m.max_tilt_deg
+        ),
+        (None, Some(tau)) => format!(
+            "maximum control force {:.0} N, actuator lag {:.3} s",
+            u.force_limit_n(),
+            tau
+        ),
+        (None, None) => format!("maximum control force {:.0} N", u.force_limit_n()),
+    };
     b.push(Block::List(vec![
         format!(
-            "UAV: {:.0} kg, maximum control force {:.0} N, actuator lag {:.3} s; physics {:.0} Hz, control {:.0} Hz, \
-             log {:.0} Hz.",
-            scenario.uav.mass_kg,
-            scenario.uav.max_control_force_n,
-            scenario.uav.actuator_time_constant_s,
+            "UAV: {:.0} kg, {vehicle}; physics {:.0} Hz, control {:.0} Hz, log {:.0} Hz.",
+            u.mass_kg,
             scenario.simulation.physics_rate_hz,
             scenario.simulation.control_rate_hz,
             scenario.simulation.log_rate_hz

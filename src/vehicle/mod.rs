@@ -13,24 +13,64 @@
 //! velocities, and applies their wrenches.
 
 pub mod aero;
+pub mod multirotor;
 mod point_force;
 
 pub use aero::drag_force_n;
+pub use multirotor::{Multirotor, MultirotorConfig};
 pub use point_force::{Actuator, PointForce, attitude_torque_nm};
 
 use crate::scenario::UavConfig;
 use crate::world::BodyState;
-use glam::DVec3;
+use glam::{DQuat, DVec2, DVec3};
 
 /// The kind of command a vehicle takes from the position controller.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ControlAbstraction {
     /// A force in the world frame (N), which the propulsion produces after its lag and saturation.
     WorldForce,
+    /// A thrust vector in the world frame (N), which an onboard attitude loop produces by tilting the thrust axis
+    /// along it (RotorPy's `cmd_acc` times the mass).
+    ThrustVector,
+}
+
+/// The flight deck under the vehicle, for ground effect: its surface's centre, orientation and half size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeckUnder {
+    /// Centre of the flight deck's surface (world frame).
+    pub centre_m: DVec3,
+    /// `world_from_deck` (deck x forward, y port, z up along its normal).
+    pub world_from_deck: DQuat,
+    /// Half length and half width of the flight deck.
+    pub half_size_m: DVec2,
+}
+
+impl DeckUnder {
+    /// The vertical distance from `point_m` down to the deck's plane, if the point is over the flight deck.
+    pub fn height_below_m(&self, point_m: DVec3) -> Option<f64> {
+        let local = self.world_from_deck.inverse() * (point_m - self.centre_m);
+        if local.x.abs() > self.half_size_m.x || local.y.abs() > self.half_size_m.y {
+            return None;
+        }
+        let normal = self.world_from_deck * DVec3::Z;
+        // along the vertical through the point to the plane: (p − c)·n / n_z
+        Some(local.z / normal.z)
+    }
+}
+
+/// The air around the vehicle, and the deck under it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirData {
+    /// Air velocity at the vehicle (world frame).
+    pub wind_mps: DVec3,
+    /// Air density.
+    pub density_kgpm3: f64,
+    /// The flight deck, when the ship is near (`None` far from it).
+    pub deck: Option<DeckUnder>,
 }
 
 /// What a vehicle puts on the body over one physics step, and what produced it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct VehicleStep {
     /// Total force on the body (world frame): propulsion plus aerodynamics.
     pub force_n: DVec3,
@@ -38,6 +78,9 @@ pub struct VehicleStep {
     pub torque_nm: DVec3,
     /// The force the propulsion applies (world frame).
     pub propulsion_n: DVec3,
+    /// The propulsion's force as the flight computer computes it from what it measures (a multirotor: rotor speeds
+    /// and attitude, without ground effect); what a disturbance observer is fed.
+    pub measured_propulsion_n: DVec3,
     /// The aerodynamic force (world frame): the disturbance F_d a controller meets.
     pub aero_n: DVec3,
 }
@@ -46,21 +89,32 @@ pub struct VehicleStep {
 pub trait VehicleModel: Send {
     /// The kind of command the vehicle takes.
     fn control_abstraction(&self) -> ControlAbstraction;
-    /// Starts the vehicle in steady flight producing `force_cmd_n` (the first command), before the first step.
-    fn trim(&mut self, force_cmd_n: DVec3);
+    /// Starts the vehicle in steady flight producing `force_cmd_n` (the first command), before the first step, and
+    /// gives the attitude `world_from_body` it flies that way. May be called again (the last call counts).
+    fn trim(&mut self, force_cmd_n: DVec3) -> DQuat;
     /// Takes the controller's command, held until the next one (called at the control rate).
     fn command(&mut self, force_cmd_n: DVec3);
     /// First contact and after: the propulsion goes to its touchdown setting and the attitude loop lets go.
     /// Returns the force now commanded (logged as the command).
     fn touch_down(&mut self) -> DVec3;
-    /// The aerodynamic force on a body in that state, in air moving at `wind_mps`.
-    fn aero_force_n(&self, body: &BodyState, wind_mps: DVec3, air_density_kgpm3: f64) -> DVec3;
+    /// The aerodynamic force on a body in that state, in that air.
+    fn aero_force_n(&self, body: &BodyState, air: &AirData) -> DVec3;
     /// Advances the vehicle by one physics step and gives the wrench for it.
-    fn step(&mut self, body: &BodyState, wind_mps: DVec3, air_density_kgpm3: f64) -> VehicleStep;
+    fn step(&mut self, body: &BodyState, air: &AirData) -> VehicleStep;
     /// The force the propulsion applies now (world frame).
     fn propulsion_n(&self) -> DVec3;
     /// Whether the last command was beyond what the propulsion can produce.
     fn saturated(&self) -> bool;
+    /// The propulsion's thrust now: the rotors' collective thrust along the body axis, or the point force's norm.
+    fn thrust_n(&self) -> f64 {
+        self.propulsion_n().length()
+    }
+    /// Names (with units) of the vehicle's own telemetry channels, logged as extra CSV columns; asked once.
+    fn channels(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Writes the channels' values now into `out` (one per channel).
+    fn telemetry(&self, _out: &mut [f64]) {}
 }
 
 /// The vehicle's physical parameters (from `[uav]`).
@@ -101,8 +155,8 @@ impl UavParams {
             mass_kg: c.mass_kg,
             inertia_kgm2: DVec3::from_array(c.inertia_kgm2),
             drag_area_m2: DVec3::from_array(c.drag_area_m2),
-            max_control_force_n: c.max_control_force_n,
-            actuator_time_constant_s: c.actuator_time_constant_s,
+            max_control_force_n: c.force_limit_n(),
+            actuator_time_constant_s: c.actuator_time_constant_s.unwrap_or(0.0),
             body_half_extents_m: DVec3::from_array(c.body_half_extents_m),
             gear_feet_body_m: [
                 DVec3::new(hx, hy, z),

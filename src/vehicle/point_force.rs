@@ -3,7 +3,7 @@
 //! axis; an attitude PD loop holds the body level on the ship's heading; at first contact the thrust goes to
 //! `uav.touchdown_thrust_fraction` of the weight and the attitude loop lets go.
 
-use super::{ControlAbstraction, UavParams, VehicleModel, VehicleStep, drag_force_n};
+use super::{AirData, ControlAbstraction, UavParams, VehicleModel, VehicleStep, drag_force_n};
 use crate::world::BodyState;
 use glam::{DQuat, DVec3};
 
@@ -42,9 +42,10 @@ impl VehicleModel for PointForce {
         ControlAbstraction::WorldForce
     }
 
-    fn trim(&mut self, force_cmd_n: DVec3) {
+    fn trim(&mut self, force_cmd_n: DVec3) -> DQuat {
         self.actuator.command(force_cmd_n);
         self.actuator.applied_n = self.actuator.saturated_cmd_n;
+        self.world_from_desired
     }
 
     fn command(&mut self, force_cmd_n: DVec3) {
@@ -57,19 +58,19 @@ impl VehicleModel for PointForce {
         self.touchdown_thrust_n
     }
 
-    fn aero_force_n(&self, body: &BodyState, wind_mps: DVec3, air_density_kgpm3: f64) -> DVec3 {
+    fn aero_force_n(&self, body: &BodyState, air: &AirData) -> DVec3 {
         drag_force_n(
             body.world_from_body,
             body.velocity_mps,
-            wind_mps,
+            air.wind_mps,
             self.params.drag_area_m2,
-            air_density_kgpm3,
+            air.density_kgpm3,
         )
     }
 
-    fn step(&mut self, body: &BodyState, wind_mps: DVec3, air_density_kgpm3: f64) -> VehicleStep {
+    fn step(&mut self, body: &BodyState, air: &AirData) -> VehicleStep {
         let propulsion_n = self.actuator.step();
-        let aero_n = self.aero_force_n(body, wind_mps, air_density_kgpm3);
+        let aero_n = self.aero_force_n(body, air);
         let torque_nm = if self.touched_down {
             DVec3::ZERO
         } else {
@@ -84,6 +85,7 @@ impl VehicleModel for PointForce {
             force_n: propulsion_n + aero_n,
             torque_nm,
             propulsion_n,
+            measured_propulsion_n: propulsion_n,
             aero_n,
         }
     }
@@ -182,6 +184,14 @@ mod tests {
         assert!((a.saturated_cmd_n.length() - 100.0).abs() < 1e-9);
     }
 
+    fn air(wind_mps: DVec3, density_kgpm3: f64) -> AirData {
+        AirData {
+            wind_mps,
+            density_kgpm3,
+            deck: None,
+        }
+    }
+
     fn paper_vehicle() -> (UavParams, PointForce) {
         let mut c = crate::scenario::Scenario::paper().uav;
         c.touchdown_thrust_fraction = 0.5;
@@ -202,7 +212,7 @@ mod tests {
             world_from_body: DQuat::from_rotation_x(0.1),
             angvel_radps: DVec3::ZERO,
         };
-        let out = v.step(&body, DVec3::new(-5.0, 0.0, 0.0), 1.225);
+        let out = v.step(&body, &air(DVec3::new(-5.0, 0.0, 0.0), 1.225));
         assert_eq!(out.force_n, out.propulsion_n + out.aero_n);
         assert_eq!(out.propulsion_n, DVec3::new(10.0, 0.0, 392.0));
         let expected_x = -p.inertia_kgm2.x * p.attitude_wn_radps.powi(2) * 0.1;
@@ -212,7 +222,10 @@ mod tests {
             out.torque_nm
         );
         assert_eq!(v.touch_down(), DVec3::Z * 40.0 * 9.80665 * 0.5);
-        assert_eq!(v.step(&body, DVec3::ZERO, 1.225).torque_nm, DVec3::ZERO);
+        assert_eq!(
+            v.step(&body, &air(DVec3::ZERO, 1.225)).torque_nm,
+            DVec3::ZERO
+        );
     }
 
     /// After touchdown the propulsion goes from the trim to the touchdown thrust as 1 − e^(−t/τ), exactly at every
@@ -230,7 +243,7 @@ mod tests {
             angvel_radps: DVec3::ZERO,
         };
         for k in 1..=100 {
-            let got = v.step(&body, DVec3::ZERO, 0.0).propulsion_n;
+            let got = v.step(&body, &air(DVec3::ZERO, 0.0)).propulsion_n;
             let t = k as f64 * 0.002;
             let expected = f1 + (f0 - f1) * (-t / p.actuator_time_constant_s).exp();
             assert!(
