@@ -92,6 +92,12 @@ pub struct TouchdownSummary {
     pub slide_m: f64,
     /// Whether the gear is on the flight deck at the end.
     pub on_deck_at_end: bool,
+    /// Total distance the gear centre travelled on the deck after first contact (path, not net displacement).
+    pub slide_path_m: f64,
+    /// Largest gear load (sum of the feet's normal forces) after first contact.
+    pub peak_gear_load_n: f64,
+    /// Whether the deck lock latched.
+    pub deck_locked: bool,
 }
 
 /// Tracking error figures.
@@ -233,6 +239,9 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
             bounces: a.bounces,
             slide_m: a.slide_m,
             on_deck_at_end: a.on_deck_at_end,
+            slide_path_m: a.slide_path_m,
+            peak_gear_load_n: a.peak_gear_load_n,
+            deck_locked: a.deck_locked,
         }
     });
     Summary {

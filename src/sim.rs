@@ -13,7 +13,7 @@ use crate::scenario::{ControllerKind, Scenario, VehicleKind};
 use crate::ship::ShipMotion;
 use crate::vehicle::{AirData, DeckUnder, Multirotor, PointForce, UavParams, VehicleModel};
 use crate::wind::{Wind, WindField};
-use crate::world::{BodyState, World};
+use crate::world::{BodyState, GearStroke, World};
 use glam::{DQuat, DVec2, DVec3, EulerRot};
 use serde::Serialize;
 
@@ -23,9 +23,15 @@ use serde::Serialize;
 pub enum Outcome {
     /// First contact by the gear on the flight deck, within the sink-rate limit, still on the deck at the end.
     Landed,
-    /// Gear on the deck, but the relative sink rate at contact was over `touchdown.max_sink_rate_mps` (the gear's
-    /// limit load), though within `touchdown.crash_sink_rate_mps`. It stays a hard landing wherever the UAV ends up.
+    /// Gear on the deck, but outside the touchdown envelope: the relative sink rate at contact over
+    /// `touchdown.max_sink_rate_mps` (the gear's limit load, though within `touchdown.crash_sink_rate_mps`), the roll
+    /// or pitch relative to the deck or the drift speed at contact beyond their limits, or a slide path after it
+    /// beyond `touchdown.max_slide_path_m`. It stays a hard landing wherever the UAV ends up; the reason names the
+    /// limit.
     HardLanding,
+    /// After first contact, a part of the UAV other than its gear touched the deck, or its roll or pitch relative to
+    /// the deck passed `touchdown.tip_over_deg` (by default the gear's static rollover angle).
+    TippedOver,
     /// First contact by the gear off the flight deck, or a landing within the limits that left the flight deck
     /// (bounced or slid off) by the end of the run.
     MissedDeck,
@@ -44,6 +50,7 @@ impl Outcome {
         match self {
             Outcome::Landed => "landed",
             Outcome::HardLanding => "hard_landing",
+            Outcome::TippedOver => "tipped_over",
             Outcome::MissedDeck => "missed_deck",
             Outcome::Crashed => "crashed",
             Outcome::Diverged => "diverged",
@@ -52,9 +59,10 @@ impl Outcome {
     }
 
     /// All outcomes, in order of report tables.
-    pub const ALL: [Outcome; 6] = [
+    pub const ALL: [Outcome; 7] = [
         Outcome::Landed,
         Outcome::HardLanding,
+        Outcome::TippedOver,
         Outcome::MissedDeck,
         Outcome::Crashed,
         Outcome::Diverged,
@@ -118,6 +126,12 @@ pub struct Sample {
     pub touchdown_mode: bool,
     /// Whether the gear touches the deck.
     pub gear_on_deck: bool,
+    /// The propulsion's thrust: the rotors' collective along the body axis (the point force's norm).
+    pub thrust_n: f64,
+    /// Angle of the body's z axis from the vertical.
+    pub tilt_deg: f64,
+    /// Sum of the normal forces on the gear's feet over the last step.
+    pub gear_load_n: f64,
 }
 
 /// The first contact and what it looked like.
@@ -163,6 +177,13 @@ pub struct AfterTouchdown {
     pub final_lateral_m: f64,
     /// Whether the gear is on the flight deck at the end.
     pub on_deck_at_end: bool,
+    /// Total distance the gear centre travelled on the deck after first contact (the path, not the net
+    /// displacement), in the deck plane.
+    pub slide_path_m: f64,
+    /// Largest gear load (sum of the feet's normal forces) from first contact to the end.
+    pub peak_gear_load_n: f64,
+    /// Whether the deck lock latched.
+    pub deck_locked: bool,
 }
 
 /// CCD is on once the UAV is within this many ship lengths of the deck target (the paper's 120 m ship: 60 m, which
@@ -180,6 +201,11 @@ pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
 /// The most samples a run logs (about 4 GB of [`Sample`]s). A run that would log more ends as `timeout` there, with
 /// its reason: lower `simulation.log_rate_hz` or `simulation.end_time_s`.
 pub const MAX_LOG_SAMPLES: usize = 10_000_000;
+
+/// A stroking gear's leg joints join the world when the UAV comes this close to the deck target (about three
+/// seconds before touchdown on the presets' approach; until then each leg rests on its extension stop, as an
+/// unloaded leg does in flight).
+pub const GEAR_DEPLOY_M: f64 = 15.0;
 
 /// Fixed-point passes of the trim between drag and attitude (a tilted multirotor's drag moves its trim tilt by
 /// under 0.1° after three).
@@ -258,6 +284,11 @@ pub struct Sim {
     in_contact: bool,
     airborne_since_s: Option<f64>,
     bounces: u32,
+    gear_load_n: f64,
+    peak_gear_load_n: f64,
+    slide_path_m: f64,
+    last_gear_deck_m: DVec3,
+    tip_over_rad: (f64, f64),
     finished: bool,
 }
 
@@ -349,6 +380,11 @@ impl Sim {
         });
         uav0.world_from_body = vehicle.trim(first.force_cmd_n);
         let st0 = ship.state(0.0);
+        let gear = (s.uav.gear_stroke_m > 0.0).then_some(GearStroke {
+            stroke_m: s.uav.gear_stroke_m,
+            stiffness_npm: s.uav.gear_stiffness_npm,
+            damping_nspm: s.uav.gear_damping_nspm,
+        });
         let world = World::new(
             s.simulation.gravity_mps2,
             dt_s,
@@ -356,7 +392,17 @@ impl Sim {
             (st0.origin_m, st0.world_from_ship),
             &params,
             uav0,
+            s.ship.deck_friction,
+            gear,
         );
+        let foot = params.gear_feet_body_m[0];
+        let tip_over_rad = match s.touchdown.tip_over_deg {
+            Some(a) => (a.to_radians(), a.to_radians()),
+            None => (
+                foot.y.abs().atan2(params.gear_height_m),
+                foot.x.abs().atan2(params.gear_height_m),
+            ),
+        };
         // The log is reserved for the nominal flight (touchdown, then `post_touchdown_s`, and a second of margin),
         // not for `end_time_s`: a 10 kHz log over an hour would reserve 13 GB for a landing that ends after a minute.
         // A longer flight grows the buffer, up to [`MAX_LOG_SAMPLES`], where the run ends with its reason.
@@ -394,6 +440,11 @@ impl Sim {
             in_contact: false,
             airborne_since_s: None,
             bounces: 0,
+            gear_load_n: 0.0,
+            peak_gear_load_n: 0.0,
+            slide_path_m: 0.0,
+            last_gear_deck_m: DVec3::ZERO,
+            tip_over_rad,
             finished: false,
             scenario: s,
         };
@@ -546,6 +597,14 @@ impl Sim {
         // [`CCD_MIN_RELATIVE_SPEED_MPS`] relative to the deck (rapier's sweeps cost a sixth of a step; slower
         // bodies move less than a tenth of a gear foot's radius per step, which the discrete contacts catch).
         let near = if let (Some(now), Some(next)) = (now_ship, next_ship) {
+            // a stroking gear's legs rest on their extension stops in flight; their joints join the world within
+            // [`GEAR_DEPLOY_M`] of the deck target, before the gear can touch it (a contact elsewhere first meets
+            // the legs held at extension)
+            if self.mode == Mode::Approach
+                && (uav.position_m - next.target.p).length() < GEAR_DEPLOY_M
+            {
+                self.world.deploy_gear();
+            }
             self.world.move_ship(
                 (now.origin_m, now.world_from_ship),
                 (next.origin_m, next.world_from_ship),
@@ -589,17 +648,66 @@ impl Sim {
         }
 
         let contacts = self.world.contacts();
+        self.gear_load_n = contacts.gear_load_n;
         if contacts.fuselage {
-            self.record_and_end(
-                now,
-                Outcome::Crashed,
-                format!("the fuselage touched the ship at t = {t:.3} s"),
-            );
+            if self.mode == Mode::Touchdown && self.outcome != Some(Outcome::Crashed) {
+                self.record_and_end(
+                    now,
+                    Outcome::TippedOver,
+                    format!(
+                        "a part of the UAV other than its gear touched the ship at t = {t:.3} s, after first contact \
+                         at t = {:.3} s",
+                        self.touchdown.map_or(t, |d| d.time_s)
+                    ),
+                );
+            } else {
+                let reason = self.reason.take().filter(|_| self.mode == Mode::Touchdown);
+                self.record_and_end(
+                    now,
+                    Outcome::Crashed,
+                    reason.unwrap_or_else(|| format!("the fuselage touched the ship at t = {t:.3} s")),
+                );
+            }
             return;
         }
         match self.mode {
-            Mode::Approach if contacts.any() => self.first_contact(t, &uav, &now, contacts),
+            Mode::Approach if contacts.any() => {
+                self.first_contact(t, &uav, &now, contacts);
+                self.peak_gear_load_n = contacts.gear_load_n;
+                self.last_gear_deck_m = self.touchdown_gear_deck_m;
+            }
             Mode::Touchdown => {
+                self.peak_gear_load_n = self.peak_gear_load_n.max(contacts.gear_load_n);
+                let rel = self.deck_frame(t, self.gear_centre(&now));
+                let d = rel - self.last_gear_deck_m;
+                self.slide_path_m += (d.x * d.x + d.y * d.y).sqrt();
+                self.last_gear_deck_m = rel;
+                let (roll, pitch) = self.relative_roll_pitch(t, &now);
+                let (roll_max, pitch_max) = self.tip_over_rad;
+                if (roll.abs() > roll_max || pitch.abs() > pitch_max)
+                    && self.outcome != Some(Outcome::Crashed)
+                {
+                    let (which, angle, limit) = if roll.abs() / roll_max >= pitch.abs() / pitch_max {
+                        ("roll", roll, roll_max)
+                    } else {
+                        ("pitch", pitch, pitch_max)
+                    };
+                    let key = if self.scenario.touchdown.tip_over_deg.is_some() {
+                        "touchdown.tip_over_deg".to_string()
+                    } else {
+                        "the gear's static rollover angle (touchdown.tip_over_deg unset)".to_string()
+                    };
+                    self.record_and_end(
+                        now,
+                        Outcome::TippedOver,
+                        format!(
+                            "the UAV's {which} relative to the deck reached {:.1}° at t = {t:.3} s, past {:.1}°, {key}",
+                            angle.to_degrees(),
+                            limit.to_degrees()
+                        ),
+                    );
+                    return;
+                }
                 let on = contacts.gear_on_deck || contacts.gear_off_deck;
                 if on && !self.in_contact {
                     if let Some(since) = self.airborne_since_s
@@ -641,6 +749,17 @@ impl Sim {
                 (Mode::Touchdown, Some(o)) => o,
                 (Mode::Touchdown, None) => Outcome::Landed,
             };
+            let limit = self.scenario.touchdown.max_slide_path_m;
+            let outcome = if outcome == Outcome::Landed && self.slide_path_m > limit {
+                reason = Some(format!(
+                    "the gear slid {:.3} m on the deck after first contact (its path), beyond \
+                     touchdown.max_slide_path_m = {limit} m",
+                    self.slide_path_m
+                ));
+                Outcome::HardLanding
+            } else {
+                outcome
+            };
             // A landing within the limits that has left the flight deck is a missed deck. A hard landing or a crash
             // stays what the impact made it: a body that bounced off after a 50 m/s dive did not miss the deck.
             let outcome = if outcome == Outcome::Landed && !self.gear_on_flight_deck(&now) {
@@ -665,6 +784,14 @@ impl Sim {
         let rel = self.deck_frame(self.time_s(), self.gear_centre(uav));
         let p_ship = rel + self.ship.geometry.target_ship_m;
         self.ship.geometry.over_flight_deck(p_ship) && rel.z.abs() < 0.5
+    }
+
+    /// Roll and pitch of the UAV relative to the deck (Z-Y-X angles of `ship_from_body`).
+    fn relative_roll_pitch(&self, t: f64, uav: &BodyState) -> (f64, f64) {
+        let st = self.ship.state(t);
+        let q_rel = st.world_from_ship.inverse() * uav.world_from_body;
+        let (_, pitch, roll) = q_rel.to_euler(EulerRot::ZYX);
+        (roll, pitch)
     }
 
     fn record_and_end(&mut self, now: BodyState, outcome: Outcome, reason: String) {
@@ -739,9 +866,46 @@ impl Sim {
                     limits.max_sink_rate_mps
                 )),
             )
+        } else if roll.to_degrees().abs() > limits.max_relative_roll_deg {
+            (
+                Outcome::HardLanding,
+                Some(format!(
+                    "the gear met the deck at t = {t:.3} s rolled {:.1}° relative to it, beyond \
+                     touchdown.max_relative_roll_deg = {}°",
+                    roll.to_degrees(),
+                    limits.max_relative_roll_deg
+                )),
+            )
+        } else if pitch.to_degrees().abs() > limits.max_relative_pitch_deg {
+            (
+                Outcome::HardLanding,
+                Some(format!(
+                    "the gear met the deck at t = {t:.3} s pitched {:.1}° relative to it, beyond \
+                     touchdown.max_relative_pitch_deg = {}°",
+                    pitch.to_degrees(),
+                    limits.max_relative_pitch_deg
+                )),
+            )
+        } else if tangential.length() > limits.max_drift_speed_mps {
+            (
+                Outcome::HardLanding,
+                Some(format!(
+                    "the gear met the deck at t = {t:.3} s drifting at {:.2} m/s relative to it in its plane, \
+                     beyond touchdown.max_drift_speed_mps = {} m/s",
+                    tangential.length(),
+                    limits.max_drift_speed_mps
+                )),
+            )
         } else {
             (Outcome::Landed, None)
         };
+        if limits.deck_lock && outcome != Outcome::Crashed {
+            let probe_body_m = DVec3::new(0.0, 0.0, -self.params.gear_height_m);
+            let probe = self.deck_frame(t, now.position_m + now.world_from_body * probe_body_m);
+            if (probe.x * probe.x + probe.y * probe.y).sqrt() <= limits.deck_lock_radius_m {
+                self.world.latch_to_ship(probe_body_m);
+            }
+        }
         self.outcome = Some(outcome);
         self.reason = reason;
         self.mode = Mode::Touchdown;
@@ -788,6 +952,9 @@ impl Sim {
             phase: r.phase.index(),
             touchdown_mode: self.mode == Mode::Touchdown,
             gear_on_deck: contacts,
+            thrust_n: self.vehicle.thrust_n(),
+            tilt_deg: (uav.world_from_body * DVec3::Z).z.clamp(-1.0, 1.0).acos().to_degrees(),
+            gear_load_n: self.gear_load_n,
         });
     }
 
@@ -811,6 +978,9 @@ impl Sim {
                 final_longitudinal_m: rel.x,
                 final_lateral_m: rel.y,
                 on_deck_at_end: self.gear_on_flight_deck(&now),
+                slide_path_m: self.slide_path_m,
+                peak_gear_load_n: self.peak_gear_load_n,
+                deck_locked: self.world.latched(),
             }
         });
         let observer_gain =

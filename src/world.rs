@@ -19,7 +19,7 @@ fn touching(p: &TrackedContact<ContactData>) -> bool {
     p.dist <= CONTACT_TOLERANCE_M || p.data.impulse > 0.0
 }
 
-/// Friction of the non-skid flight deck against the gear.
+/// Friction of the non-skid flight deck against the gear (the default of `ship.deck_friction`).
 pub const DECK_FRICTION: f64 = 0.8;
 
 /// Restitution of the gear's feet.
@@ -48,6 +48,20 @@ impl BodyState {
     }
 }
 
+/// Mass of each foot of a stroking gear leg (the unsprung part: foot, axle and the leg's lower tube).
+pub const GEAR_FOOT_MASS_KG: f64 = 0.25;
+
+/// A stroking gear's legs, each a rapier prismatic joint along the body's z axis between the airframe and a foot body.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearStroke {
+    /// Travel from full extension to the stop.
+    pub stroke_m: f64,
+    /// Spring rate of each leg.
+    pub stiffness_npm: f64,
+    /// Damping of each leg.
+    pub damping_nspm: f64,
+}
+
 /// What touches what after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactReport {
@@ -59,6 +73,8 @@ pub struct ContactReport {
     pub fuselage: bool,
     /// Mean of the gear's contact points on the deck (world frame), if any.
     pub gear_contact_point_m: Option<DVec3>,
+    /// Sum of the normal forces on the gear's feet over the last step (the solver's impulses over the step).
+    pub gear_load_n: f64,
 }
 
 impl ContactReport {
@@ -107,6 +123,11 @@ pub struct World {
     uav: RigidBodyHandle,
     ship_collider: ColliderHandle,
     uav_collider: ColliderHandle,
+    /// With a stroking gear: the feet's bodies, colliders and leg joints, once deployed.
+    feet: Vec<(RigidBodyHandle, ColliderHandle, ImpulseJointHandle)>,
+    /// A stroking gear not deployed yet (its legs held at full extension), with the UAV's parameters.
+    pending_gear: Option<(GearStroke, UavParams)>,
+    deck_lock: Option<ImpulseJointHandle>,
     ship_kinds: Vec<ShipPartKind>,
     events: ContactEvents,
     contact_seen: bool,
@@ -122,6 +143,8 @@ impl World {
         ship_pose: (DVec3, DQuat),
         uav_params: &UavParams,
         uav: BodyState,
+        deck_friction: f64,
+        gear: Option<GearStroke>,
     ) -> World {
         let mut physics = PhysicsWorld {
             gravity: DVec3::new(0.0, 0.0, -gravity_mps2),
@@ -160,7 +183,7 @@ impl World {
             .collect();
         let ship_collider = physics.colliders.insert_with_parent(
             ColliderBuilder::compound(shapes)
-                .friction(DECK_FRICTION)
+                .friction(deck_friction)
                 .restitution(0.0)
                 .density(0.0)
                 .build(),
@@ -190,7 +213,7 @@ impl World {
         let uav_collider = physics.colliders.insert_with_parent(
             ColliderBuilder::compound(uav_shapes)
                 .density(0.0)
-                .friction(DECK_FRICTION)
+                .friction(deck_friction)
                 .restitution(GEAR_RESTITUTION)
                 .active_events(ActiveEvents::COLLISION_EVENTS)
                 .build(),
@@ -203,6 +226,9 @@ impl World {
             uav: uav_body,
             ship_collider,
             uav_collider,
+            feet: Vec::new(),
+            pending_gear: gear.map(|g| (g, uav_params.clone())),
+            deck_lock: None,
             ship_kinds: ship_geometry.parts.iter().map(|p| p.kind).collect(),
             events: ContactEvents::default(),
             contact_seen: false,
@@ -250,8 +276,128 @@ impl World {
         let b = &mut self.physics.bodies[self.uav];
         if b.is_ccd_enabled() != enabled {
             b.enable_ccd(enabled);
+            for (foot, _, _) in &self.feet {
+                self.physics.bodies[*foot].enable_ccd(enabled);
+            }
             self.physics.integration_parameters.max_ccd_substeps = usize::from(enabled);
         }
+    }
+
+    /// Deploys a stroking gear: until now its legs were held at full extension (in flight an unloaded leg rests on
+    /// its extension stop, so that is exact but for the feet's own inertia); from now each foot is a body on its leg
+    /// joint. Call it before the UAV can reach the ship: the loop does at the first step the ship is near. Does
+    /// nothing for a rigid gear or if already deployed.
+    pub fn deploy_gear(&mut self) {
+        let Some((g, uav_params)) = self.pending_gear.take() else {
+            return;
+        };
+        let physics = &mut self.physics;
+        let uav_body = self.uav;
+        let (uav, ccd) = {
+            let b = &physics.bodies[uav_body];
+            (
+                BodyState {
+                    position_m: b.translation(),
+                    velocity_mps: b.linvel(),
+                    world_from_body: *b.rotation(),
+                    angvel_radps: b.angvel(),
+                },
+                b.is_ccd_enabled(),
+            )
+        };
+        // the airframe now carries the mass less the feet, and its collider only the fuselage
+        physics.bodies[uav_body].set_additional_mass_properties(
+            MassProperties::new(
+                DVec3::ZERO,
+                uav_params.mass_kg - 4.0 * GEAR_FOOT_MASS_KG,
+                uav_params.inertia_kgm2,
+            ),
+            true,
+        );
+        let h = uav_params.body_half_extents_m;
+        physics.colliders[self.uav_collider].set_shape(SharedShape::compound(vec![(
+            Pose::IDENTITY,
+            SharedShape::cuboid(h.x, h.y, h.z),
+        )]));
+        let deck_friction = physics.colliders[self.ship_collider].friction();
+        // Each leg: a foot body on a prismatic joint along body z, free to move up by the stroke from full
+        // extension (joint coordinate 0 at the foot's extended position, `stroke_m` at the stop), sprung back
+        // to extension by a force-based motor: F = k (0 − x) − c ẋ, the leg's spring and damper.
+        for foot in uav_params.gear_feet_body_m {
+            let p = uav.position_m + uav.world_from_body * foot;
+            let v = uav.velocity_mps + uav.angvel_radps.cross(uav.world_from_body * foot);
+            let body = physics.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(Pose::from_parts(p, uav.world_from_body))
+                    .linvel(v)
+                    .angvel(uav.angvel_radps)
+                    .additional_mass_properties(MassProperties::new(
+                        DVec3::ZERO,
+                        GEAR_FOOT_MASS_KG,
+                        DVec3::splat(1e-3),
+                    ))
+                    .ccd_enabled(ccd)
+                    .can_sleep(false)
+                    .build(),
+            );
+            let collider = physics.colliders.insert_with_parent(
+                ColliderBuilder::ball(uav_params.gear_foot_radius_m)
+                    .density(0.0)
+                    .friction(deck_friction)
+                    .restitution(GEAR_RESTITUTION)
+                    .active_events(ActiveEvents::COLLISION_EVENTS)
+                    .build(),
+                body,
+                &mut physics.bodies,
+            );
+            let leg = PrismaticJointBuilder::new(DVec3::Z)
+                .local_anchor1(foot)
+                .local_anchor2(DVec3::ZERO)
+                .limits([0.0, g.stroke_m])
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(0.0, g.stiffness_npm, g.damping_nspm)
+                .contacts_enabled(false);
+            let joint = physics.impulse_joints.insert(uav_body, body, leg, true);
+            self.feet.push((body, collider, joint));
+        }
+    }
+
+    /// Each gear leg's compression now (0 extended, the stroke at the stop); empty for a rigid gear.
+    pub fn gear_compression_m(&self) -> impl Iterator<Item = f64> + '_ {
+        let b = &self.physics.bodies[self.uav];
+        self.feet.iter().filter_map(move |(foot, _, joint)| {
+            let j = self.physics.impulse_joints.get(*joint)?;
+            let anchor = b.position().transform_point(j.data.local_anchor1());
+            let d = self.physics.bodies[*foot].translation() - anchor;
+            Some(d.dot(b.rotation() * DVec3::Z))
+        })
+    }
+
+    /// Latches the UAV to the ship: a spherical joint between the UAV's point `probe_body_m` (body frame) and the
+    /// ship's point under it now (a harpoon locked into the deck's grid). Returns false if already latched.
+    pub fn latch_to_ship(&mut self, probe_body_m: DVec3) -> bool {
+        if self.deck_lock.is_some() {
+            return false;
+        }
+        let uav_pose = *self.physics.bodies[self.uav].position();
+        let ship_pose = *self.physics.bodies[self.ship].position();
+        let p_world = uav_pose.transform_point(probe_body_m);
+        let p_ship = ship_pose.inverse_transform_point(p_world);
+        let joint = SphericalJointBuilder::new()
+            .local_anchor1(probe_body_m)
+            .local_anchor2(p_ship)
+            .contacts_enabled(true);
+        self.deck_lock = Some(
+            self.physics
+                .impulse_joints
+                .insert(self.uav, self.ship, joint, true),
+        );
+        true
+    }
+
+    /// Whether the UAV is latched to the ship.
+    pub fn latched(&self) -> bool {
+        self.deck_lock.is_some()
     }
 
     /// Lets rapier reuse last step's contact manifolds while the contacts barely move (after first contact: the
@@ -297,17 +443,51 @@ impl World {
     /// Classifies the contacts between the UAV and the ship.
     pub fn contacts(&self) -> ContactReport {
         let mut report = ContactReport::default();
+        let mut sum = DVec3::ZERO;
+        let mut n = 0usize;
+        let mut impulse = 0.0;
+        self.classify(
+            self.uav_collider,
+            self.uav,
+            self.feet.is_empty(),
+            &mut report,
+            &mut sum,
+            &mut n,
+            &mut impulse,
+        );
+        for (body, collider, _) in &self.feet {
+            self.classify(*collider, *body, true, &mut report, &mut sum, &mut n, &mut impulse);
+        }
+        if n > 0 {
+            report.gear_contact_point_m = Some(sum / n as f64);
+        }
+        report.gear_load_n = impulse / self.physics.integration_parameters.dt;
+        report
+    }
+
+    /// Adds the contacts of one UAV collider (`gear`: whether its subshapes past the fuselage, or itself for a foot
+    /// body, are gear) to the report.
+    #[allow(clippy::too_many_arguments)]
+    fn classify(
+        &self,
+        collider: ColliderHandle,
+        body: RigidBodyHandle,
+        gear: bool,
+        report: &mut ContactReport,
+        sum: &mut DVec3,
+        n: &mut usize,
+        impulse: &mut f64,
+    ) {
         let Some(pair) = self
             .physics
             .narrow_phase
-            .contact_pair(self.uav_collider, self.ship_collider)
+            .contact_pair(collider, self.ship_collider)
         else {
-            return report;
+            return;
         };
-        let uav_first = pair.collider1 == self.uav_collider;
-        let uav_pose = *self.physics.bodies[self.uav].position();
-        let mut sum = DVec3::ZERO;
-        let mut n = 0usize;
+        let is_foot_body = collider != self.uav_collider;
+        let uav_first = pair.collider1 == collider;
+        let uav_pose = *self.physics.bodies[body].position();
         for m in pair.manifolds() {
             let (uav_sub, ship_sub) = if uav_first {
                 (m.subshape1, m.subshape2)
@@ -322,11 +502,12 @@ impl World {
                 .get(ship_sub as usize)
                 .copied()
                 .unwrap_or(ShipPartKind::Hull);
-            if uav_sub == FUSELAGE_SUBSHAPE {
+            if !is_foot_body && (uav_sub == FUSELAGE_SUBSHAPE || !gear) {
                 report.fuselage = true;
             } else if kind == ShipPartKind::FlightDeck {
                 report.gear_on_deck = true;
                 for p in m.points.iter().filter(|p| touching(p)) {
+                    *impulse += p.data.impulse;
                     let local = if uav_first { p.local_p1 } else { p.local_p2 };
                     let in_body = match &m.subshape_poses {
                         Some(poses) => {
@@ -335,16 +516,15 @@ impl World {
                         }
                         None => local,
                     };
-                    sum += uav_pose.transform_point(in_body);
-                    n += 1;
+                    *sum += uav_pose.transform_point(in_body);
+                    *n += 1;
                 }
             } else {
                 report.gear_off_deck = true;
+                for p in m.points.iter().filter(|p| touching(p)) {
+                    *impulse += p.data.impulse;
+                }
             }
         }
-        if n > 0 {
-            report.gear_contact_point_m = Some(sum / n as f64);
-        }
-        report
     }
 }
