@@ -411,7 +411,10 @@ pub struct ShipConfig {
     /// along y: `[distance_forward_of_stern, lateral]`.
     pub target_from_stern_m: [f64; 2],
     /// Friction coefficient between the flight deck and the gear's feet (non-skid deck paint: about 0.8 dry).
-    #[serde(default = "default_deck_friction", skip_serializing_if = "is_default_deck_friction")]
+    #[serde(
+        default = "default_deck_friction",
+        skip_serializing_if = "is_default_deck_friction"
+    )]
     pub deck_friction: f64,
     /// Heave, pitch and roll.
     #[serde(default)]
@@ -1595,10 +1598,30 @@ impl Scenario {
                 &allowed,
             );
         }
-        c.range("touchdown.max_relative_roll_deg", td.max_relative_roll_deg, 0.0, 90.0);
-        c.range("touchdown.max_relative_pitch_deg", td.max_relative_pitch_deg, 0.0, 90.0);
-        c.range("touchdown.max_drift_speed_mps", td.max_drift_speed_mps, 0.0, 100.0);
-        c.range("touchdown.max_slide_path_m", td.max_slide_path_m, 0.0, 1000.0);
+        c.range(
+            "touchdown.max_relative_roll_deg",
+            td.max_relative_roll_deg,
+            0.0,
+            90.0,
+        );
+        c.range(
+            "touchdown.max_relative_pitch_deg",
+            td.max_relative_pitch_deg,
+            0.0,
+            90.0,
+        );
+        c.range(
+            "touchdown.max_drift_speed_mps",
+            td.max_drift_speed_mps,
+            0.0,
+            100.0,
+        );
+        c.range(
+            "touchdown.max_slide_path_m",
+            td.max_slide_path_m,
+            0.0,
+            1000.0,
+        );
         if let Some(a) = td.tip_over_deg {
             c.positive("touchdown.tip_over_deg", a, 90.0);
         }

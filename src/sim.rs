@@ -665,7 +665,9 @@ impl Sim {
                 self.record_and_end(
                     now,
                     Outcome::Crashed,
-                    reason.unwrap_or_else(|| format!("the fuselage touched the ship at t = {t:.3} s")),
+                    reason.unwrap_or_else(|| {
+                        format!("the fuselage touched the ship at t = {t:.3} s")
+                    }),
                 );
             }
             return;
@@ -677,6 +679,7 @@ impl Sim {
                 self.last_gear_deck_m = self.touchdown_gear_deck_m;
             }
             Mode::Touchdown => {
+                self.world.tighten_lock();
                 self.peak_gear_load_n = self.peak_gear_load_n.max(contacts.gear_load_n);
                 let rel = self.deck_frame(t, self.gear_centre(&now));
                 let d = rel - self.last_gear_deck_m;
@@ -687,7 +690,8 @@ impl Sim {
                 if (roll.abs() > roll_max || pitch.abs() > pitch_max)
                     && self.outcome != Some(Outcome::Crashed)
                 {
-                    let (which, angle, limit) = if roll.abs() / roll_max >= pitch.abs() / pitch_max {
+                    let (which, angle, limit) = if roll.abs() / roll_max >= pitch.abs() / pitch_max
+                    {
                         ("roll", roll, roll_max)
                     } else {
                         ("pitch", pitch, pitch_max)
@@ -695,7 +699,8 @@ impl Sim {
                     let key = if self.scenario.touchdown.tip_over_deg.is_some() {
                         "touchdown.tip_over_deg".to_string()
                     } else {
-                        "the gear's static rollover angle (touchdown.tip_over_deg unset)".to_string()
+                        "the gear's static rollover angle (touchdown.tip_over_deg unset)"
+                            .to_string()
                     };
                     self.record_and_end(
                         now,
@@ -903,7 +908,9 @@ impl Sim {
             let probe_body_m = DVec3::new(0.0, 0.0, -self.params.gear_height_m);
             let probe = self.deck_frame(t, now.position_m + now.world_from_body * probe_body_m);
             if (probe.x * probe.x + probe.y * probe.y).sqrt() <= limits.deck_lock_radius_m {
-                self.world.latch_to_ship(probe_body_m);
+                let d = &self.ship.geometry.parts[0];
+                self.world
+                    .latch_to_ship(probe_body_m, d.center_m.z + d.half_extents_m.z);
             }
         }
         self.outcome = Some(outcome);
@@ -953,7 +960,11 @@ impl Sim {
             touchdown_mode: self.mode == Mode::Touchdown,
             gear_on_deck: contacts,
             thrust_n: self.vehicle.thrust_n(),
-            tilt_deg: (uav.world_from_body * DVec3::Z).z.clamp(-1.0, 1.0).acos().to_degrees(),
+            tilt_deg: (uav.world_from_body * DVec3::Z)
+                .z
+                .clamp(-1.0, 1.0)
+                .acos()
+                .to_degrees(),
             gear_load_n: self.gear_load_n,
         });
     }

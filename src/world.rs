@@ -373,19 +373,24 @@ impl World {
         })
     }
 
-    /// Latches the UAV to the ship: a spherical joint between the UAV's point `probe_body_m` (body frame) and the
-    /// ship's point under it now (a harpoon locked into the deck's grid). Returns false if already latched.
-    pub fn latch_to_ship(&mut self, probe_body_m: DVec3) -> bool {
+    /// Latches the UAV to the ship: a harpoon from the UAV's point `probe_body_m` (body frame) locks into the deck's
+    /// grid straight under it. It is a rapier rope joint (a largest distance, no push) between the probe and the
+    /// grid point, as long as the probe is high now; [`World::tighten_lock`] shortens it as the gear compresses,
+    /// so it only ever pulls the vehicle down onto its gear, as a harpoon's tension does. Returns false if already
+    /// latched.
+    pub fn latch_to_ship(&mut self, probe_body_m: DVec3, deck_height_ship_m: f64) -> bool {
         if self.deck_lock.is_some() {
             return false;
         }
         let uav_pose = *self.physics.bodies[self.uav].position();
         let ship_pose = *self.physics.bodies[self.ship].position();
         let p_world = uav_pose.transform_point(probe_body_m);
-        let p_ship = ship_pose.inverse_transform_point(p_world);
-        let joint = SphericalJointBuilder::new()
+        let mut grid_ship = ship_pose.inverse_transform_point(p_world);
+        grid_ship.z = deck_height_ship_m;
+        let length = (ship_pose.transform_point(grid_ship) - p_world).length();
+        let joint = RopeJointBuilder::new(length)
             .local_anchor1(probe_body_m)
-            .local_anchor2(p_ship)
+            .local_anchor2(grid_ship)
             .contacts_enabled(true);
         self.deck_lock = Some(
             self.physics
@@ -393,6 +398,24 @@ impl World {
                 .insert(self.uav, self.ship, joint, true),
         );
         true
+    }
+
+    /// Shortens the deck lock's rope to the probe's distance from the grid now (no-op unlatched or if longer).
+    pub fn tighten_lock(&mut self) {
+        let Some(h) = self.deck_lock else { return };
+        let (b1, b2) = (
+            *self.physics.bodies[self.uav].position(),
+            *self.physics.bodies[self.ship].position(),
+        );
+        if let Some(j) = self.physics.impulse_joints.get_mut(h, false) {
+            let (a1, a2) = (j.data.local_anchor1(), j.data.local_anchor2());
+            let d = (b1.transform_point(a1) - b2.transform_point(a2)).length();
+            if let Some(rope) = j.data.as_rope_mut()
+                && d < rope.max_distance()
+            {
+                rope.set_max_distance(d);
+            }
+        }
     }
 
     /// Whether the UAV is latched to the ship.
@@ -456,7 +479,15 @@ impl World {
             &mut impulse,
         );
         for (body, collider, _) in &self.feet {
-            self.classify(*collider, *body, true, &mut report, &mut sum, &mut n, &mut impulse);
+            self.classify(
+                *collider,
+                *body,
+                true,
+                &mut report,
+                &mut sum,
+                &mut n,
+                &mut impulse,
+            );
         }
         if n > 0 {
             report.gear_contact_point_m = Some(sum / n as f64);
