@@ -375,7 +375,7 @@ fn real_main(cli: Cli) -> Result<()> {
             let kind = controller.unwrap_or(s.controller.kind);
             let (run, summary) = fly(&s, kind)?;
             let dir = output::OutDir::create(&out)?;
-            output::write_run(&out, &run.samples, &summary)?;
+            output::write_run(&out, &run.samples, &run.telemetry, &summary)?;
             dir.keep();
             print_summary(&summary);
             outln!("wrote {}/trajectory.csv and summary.json", out.display());
@@ -394,9 +394,9 @@ fn real_main(cli: Cli) -> Result<()> {
                 let guard = output::OutDir::create(&dir)?;
                 let mut subs = Vec::new();
                 for (run, summary) in runs.iter().zip(&summaries) {
-                    let sub = dir.join(run.controller.name());
+                    let sub = dir.join(&run.controller);
                     subs.push(output::OutDir::create(&sub)?);
-                    output::write_run(&sub, &run.samples, summary)?;
+                    output::write_run(&sub, &run.samples, &run.telemetry, summary)?;
                 }
                 output::write_atomic(&dir.join("compare.md"), table.as_bytes())?;
                 subs.into_iter().for_each(output::OutDir::keep);
@@ -424,7 +424,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 let t0 = Instant::now();
                 let run = sim::run(&s, kind)?;
                 let summary = metrics::summarize(&run, s.simulation.seed);
-                let csv = output::trajectory_csv(&run.samples);
+                let csv = output::trajectory_csv(&run.samples, &run.telemetry);
                 std::hint::black_box((&summary, &csv));
                 best_run = best_run.min(t0.elapsed().as_secs_f64());
                 sim_time = run.sim_time_s;
@@ -583,7 +583,7 @@ fn real_main(cli: Cli) -> Result<()> {
             let sim_run = sim::run(&s, kind)?;
             let summary = metrics::summarize(&sim_run, seed);
             let guard = output::OutDir::create(&run_out)?;
-            output::write_run(&run_out, &sim_run.samples, &summary)?;
+            output::write_run(&run_out, &sim_run.samples, &sim_run.telemetry, &summary)?;
             guard.keep();
             print_summary(&summary);
             outln!(

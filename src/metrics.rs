@@ -201,11 +201,16 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
         max_error_axis_m: max_axis,
         gusts,
     };
-    let observer = run.observer_gain.map(|gain| {
-        let e = |s: &Sample| (s.disturbance_n - s.disturbance_estimate_n).length();
+    let observer = run.observer_gain().map(|gain| {
+        let dhat = run.disturbance_estimate_n();
+        let e = |(i, s): (usize, &Sample)| (s.disturbance_n - dhat.at(i)).length();
         ObserverSummary {
-            rms_error_n: rms(approach.iter().map(e)),
-            max_error_n: max(approach.iter().filter(|s| s.t_s >= 0.5).map(e)),
+            rms_error_n: rms(approach.iter().enumerate().map(e)),
+            max_error_n: max(approach
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| s.t_s >= 0.5)
+                .map(e)),
             gain_per_s: gain,
         }
     });
@@ -238,7 +243,7 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
     Summary {
         outcome: run.outcome,
         reason: run.reason.clone(),
-        controller: run.controller.name().to_string(),
+        controller: run.controller.clone(),
         scenario: run.scenario_name.clone(),
         seed,
         sim_time_s: run.sim_time_s,

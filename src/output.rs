@@ -1,8 +1,9 @@
 //! Writers for `trajectory.csv` and `summary.json`. Every file is written to a temporary name in its folder and then
 //! renamed, so a reader never sees a half-written file.
 
+use crate::control::{DISTURBANCE_ESTIMATE_N, SLIDING_SURFACE_MPS};
 use crate::metrics::Summary;
-use crate::sim::Sample;
+use crate::sim::{Sample, Telemetry};
 use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -316,12 +317,27 @@ pub const CSV_COLUMNS: &[&str] = &[
     "gear_on_deck",
 ];
 
-/// The samples as CSV text: a header of names with units, one row per sample.
-pub fn trajectory_csv(samples: &[Sample]) -> String {
-    let mut out = String::with_capacity(64 + samples.len() * CSV_COLUMNS.len() * 12);
+/// The samples as CSV text: a header of names with units, one row per sample. The controller's well-known telemetry
+/// channels ([`DISTURBANCE_ESTIMATE_N`], [`SLIDING_SURFACE_MPS`]) fill their columns of [`CSV_COLUMNS`] (zero where
+/// not declared); any other channel of `telemetry` is a column after the last, in declaration order.
+pub fn trajectory_csv(samples: &[Sample], telemetry: &Telemetry) -> String {
+    let dhat = telemetry.vec3(&DISTURBANCE_ESTIMATE_N);
+    let surface = telemetry.vec3(&SLIDING_SURFACE_MPS);
+    let extra: Vec<usize> = (0..telemetry.width())
+        .filter(|&k| {
+            let n = telemetry.names()[k].as_str();
+            !DISTURBANCE_ESTIMATE_N.contains(&n) && !SLIDING_SURFACE_MPS.contains(&n)
+        })
+        .collect();
+    let columns = CSV_COLUMNS.len() + extra.len();
+    let mut out = String::with_capacity(64 + samples.len() * columns * 12);
     out.push_str(&CSV_COLUMNS.join(","));
+    for &k in &extra {
+        out.push(',');
+        out.push_str(&telemetry.names()[k]);
+    }
     out.push('\n');
-    for s in samples {
+    for (row, s) in samples.iter().enumerate() {
         let mut first = true;
         let mut num = |out: &mut String, v: f64| {
             if !first {
@@ -349,7 +365,7 @@ pub fn trajectory_csv(samples: &[Sample]) -> String {
         for v in [
             s.wind_mps,
             s.disturbance_n,
-            s.disturbance_estimate_n,
+            dhat.at(row),
             s.force_cmd_n,
             s.force_applied_n,
         ] {
@@ -358,7 +374,7 @@ pub fn trajectory_csv(samples: &[Sample]) -> String {
             }
         }
         out.push_str(if s.saturated { ",1" } else { ",0" });
-        for v in [s.sliding_surface_mps, s.deck_target_m] {
+        for v in [surface.at(row), s.deck_target_m] {
             for i in 0..3 {
                 out.push(',');
                 push_fixed6(&mut out, v[i]);
@@ -378,6 +394,10 @@ pub fn trajectory_csv(samples: &[Sample]) -> String {
             ",{},{},{}",
             s.phase, s.touchdown_mode as u8, s.gear_on_deck as u8
         );
+        for &k in &extra {
+            out.push(',');
+            push_fixed6(&mut out, telemetry.value(row, k));
+        }
         out.push('\n');
     }
     out
@@ -391,10 +411,15 @@ pub fn summary_json(summary: &Summary) -> String {
 }
 
 /// Writes `trajectory.csv` and `summary.json` into `dir` (which must exist).
-pub fn write_run(dir: &Path, samples: &[Sample], summary: &Summary) -> Result<(), OutputError> {
+pub fn write_run(
+    dir: &Path,
+    samples: &[Sample],
+    telemetry: &Telemetry,
+    summary: &Summary,
+) -> Result<(), OutputError> {
     write_atomic(
         &dir.join("trajectory.csv"),
-        trajectory_csv(samples).as_bytes(),
+        trajectory_csv(samples, telemetry).as_bytes(),
     )?;
     write_atomic(&dir.join("summary.json"), summary_json(summary).as_bytes())?;
     Ok(())

@@ -1123,6 +1123,11 @@ impl Scenario {
             .max(1.0) as usize
     }
 
+    /// The controller's update period (s): [`Scenario::steps_per_control`] physics steps.
+    pub fn control_period_s(&self) -> f64 {
+        (1.0 / self.simulation.physics_rate_hz) * self.steps_per_control() as f64
+    }
+
     /// Checks every number; returns all problems found.
     pub fn validate(&self) -> Result<(), Vec<FieldError>> {
         let mut c = Checker { errors: Vec::new() };

@@ -6,6 +6,10 @@
 //! ship's next kinematic pose is set, and rapier steps. Every `physics_rate / control_rate` steps the controller runs
 //! and its command goes to the vehicle (zero-order hold). Every `physics_rate / log_rate` steps a [`Sample`] is
 //! recorded into a buffer reserved before the loop: no I/O in the loop.
+//!
+//! The controller is any [`Controller`]: [`Sim::new`] builds the built-in one a [`ControllerKind`] names,
+//! [`Sim::with_controller`] flies one the caller made. What the controller logs goes into its declared telemetry
+//! channels, kept as [`Telemetry`] beside the samples (one row per sample).
 
 use crate::control::{self, ControlInput, ControlOutput, Controller};
 use crate::reference::{RefState, Reference};
@@ -92,16 +96,12 @@ pub struct Sample {
     pub wind_mps: DVec3,
     /// True aerodynamic disturbance force F_d (drag on the air-relative velocity).
     pub disturbance_n: DVec3,
-    /// The observer's estimate F̂_d (zero without an observer).
-    pub disturbance_estimate_n: DVec3,
     /// Commanded control force, before saturation.
     pub force_cmd_n: DVec3,
     /// Force the propulsion applies (after saturation and lag).
     pub force_applied_n: DVec3,
     /// Whether the command was clipped at the maximum force.
     pub saturated: bool,
-    /// Sliding surface s = e_v + K_p e_p.
-    pub sliding_surface_mps: DVec3,
     /// Deck target position.
     pub deck_target_m: DVec3,
     /// Deck roll, pitch (deg) and heave (m).
@@ -118,6 +118,90 @@ pub struct Sample {
     pub touchdown_mode: bool,
     /// Whether the gear touches the deck.
     pub gear_on_deck: bool,
+}
+
+/// The controller's telemetry over a run: the channels it declared and, for each logged [`Sample`], one row of their
+/// values (in a flat buffer reserved with the samples; row `i` belongs to sample `i`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Telemetry {
+    names: Vec<String>,
+    values: Vec<f64>,
+}
+
+impl Telemetry {
+    /// An empty log of the channels `names`, reserved for `rows` samples.
+    pub fn new(names: Vec<String>, rows: usize) -> Telemetry {
+        let values = Vec::with_capacity(rows.saturating_mul(names.len()));
+        Telemetry { names, values }
+    }
+
+    /// The channel names, in row order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Channels per row.
+    pub fn width(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Rows logged.
+    pub fn rows(&self) -> usize {
+        self.values.len().checked_div(self.names.len()).unwrap_or(0)
+    }
+
+    /// The index of channel `name`, if declared.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// Row `i` (empty past the end or without channels).
+    pub fn row(&self, i: usize) -> &[f64] {
+        let w = self.names.len();
+        self.values.get(i * w..(i + 1) * w).unwrap_or(&[])
+    }
+
+    /// Channel `channel` (an index from [`Telemetry::index`]) at row `i`.
+    pub fn value(&self, i: usize, channel: usize) -> f64 {
+        self.row(i).get(channel).copied().unwrap_or(0.0)
+    }
+
+    /// A vector of three channels (such as [`control::DISTURBANCE_ESTIMATE_N`]), zero where not declared.
+    pub fn vec3(&self, names: &[&str; 3]) -> Vec3Channel<'_> {
+        Vec3Channel {
+            telemetry: self,
+            index: names.map(|n| self.index(n)),
+        }
+    }
+
+    /// Appends one row (as long as [`Telemetry::width`]).
+    pub fn push(&mut self, row: &[f64]) {
+        debug_assert_eq!(row.len(), self.names.len());
+        self.values.extend_from_slice(row);
+    }
+}
+
+/// Three channels of a [`Telemetry`] read as one vector; see [`Telemetry::vec3`].
+#[derive(Debug, Clone, Copy)]
+pub struct Vec3Channel<'a> {
+    telemetry: &'a Telemetry,
+    index: [Option<usize>; 3],
+}
+
+impl Vec3Channel<'_> {
+    /// Whether the controller declared any of the three.
+    pub fn present(&self) -> bool {
+        self.index.iter().any(Option::is_some)
+    }
+
+    /// The vector at row `i` (components not declared are zero).
+    pub fn at(&self, i: usize) -> DVec3 {
+        let row = self.telemetry.row(i);
+        DVec3::from_array(
+            self.index
+                .map(|k| k.and_then(|k| row.get(k).copied()).unwrap_or(0.0)),
+        )
+    }
 }
 
 /// The first contact and what it looked like.
@@ -189,10 +273,14 @@ pub const BOUNCE_MIN_S: f64 = 0.02;
 pub struct Run {
     /// The scenario's name.
     pub scenario_name: String,
-    /// The controller that flew it.
-    pub controller: ControllerKind,
+    /// The name of the controller that flew it ([`Controller::name`]).
+    pub controller: String,
     /// Logged samples.
     pub samples: Vec<Sample>,
+    /// The controller's telemetry, one row per sample.
+    pub telemetry: Telemetry,
+    /// The controller's scalar parameters ([`Controller::parameters`]).
+    pub parameters: Vec<(String, f64)>,
     /// First contact, if any.
     pub touchdown: Option<Touchdown>,
     /// After first contact, if any.
@@ -207,13 +295,39 @@ pub struct Run {
     pub steps: u64,
     /// The gusts: name, start, end of decay, peak vector.
     pub gusts: Vec<crate::wind::OneMinusCosineGust>,
-    /// The observer's bandwidth, if any.
-    pub observer_gain: Option<f64>,
     /// Nominal touchdown time.
     pub nominal_touchdown_s: f64,
     /// End of the glide slope.
     pub glide_end_s: f64,
 }
+
+impl Run {
+    /// The controller's parameter `name`, if it reported one.
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        self.parameters
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|&(_, v)| v)
+    }
+
+    /// The observer's bandwidth, if the controller has one ([`control::OBSERVER_GAIN_PER_S`]).
+    pub fn observer_gain(&self) -> Option<f64> {
+        self.parameter(control::OBSERVER_GAIN_PER_S)
+    }
+
+    /// The controller's disturbance estimate F̂_d per sample (zero where it declared none).
+    pub fn disturbance_estimate_n(&self) -> Vec3Channel<'_> {
+        self.telemetry.vec3(&control::DISTURBANCE_ESTIMATE_N)
+    }
+
+    /// The controller's sliding surface s per sample (zero where it declared none).
+    pub fn sliding_surface_mps(&self) -> Vec3Channel<'_> {
+        self.telemetry.vec3(&control::SLIDING_SURFACE_MPS)
+    }
+}
+
+/// The most telemetry channels a controller may declare.
+pub const MAX_TELEMETRY_CHANNELS: usize = 256;
 
 /// Why a simulation could not be set up.
 #[derive(Debug, thiserror::Error)]
@@ -221,12 +335,55 @@ pub enum SimError {
     /// The scenario failed validation.
     #[error("invalid scenario: {0}")]
     Invalid(String),
+    /// The controller declared telemetry channels that cannot be logged.
+    #[error("controller `{controller}`: {reason}")]
+    Channels {
+        /// The controller's name.
+        controller: String,
+        /// What is wrong with its channels.
+        reason: String,
+    },
+}
+
+/// Checks a controller's channel names: non-empty, of ASCII letters, digits and `_` (a CSV header needs no quoting),
+/// distinct, no more than [`MAX_TELEMETRY_CHANNELS`], and none a column of `trajectory.csv` other than the
+/// well-known ones ([`control::DISTURBANCE_ESTIMATE_N`], [`control::SLIDING_SURFACE_MPS`]).
+fn check_channels(controller: &str, names: &[String]) -> Result<(), SimError> {
+    let err = |reason: String| SimError::Channels {
+        controller: controller.to_string(),
+        reason,
+    };
+    if names.len() > MAX_TELEMETRY_CHANNELS {
+        return Err(err(format!(
+            "{} telemetry channels, more than the {MAX_TELEMETRY_CHANNELS} allowed",
+            names.len()
+        )));
+    }
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() || !n.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+            return Err(err(format!(
+                "telemetry channel {n:?} is not a name of ASCII letters, digits and `_`"
+            )));
+        }
+        if names[..i].contains(n) {
+            return Err(err(format!("telemetry channel `{n}` is declared twice")));
+        }
+        let well_known = control::DISTURBANCE_ESTIMATE_N
+            .iter()
+            .chain(&control::SLIDING_SURFACE_MPS)
+            .any(|w| w == n);
+        if !well_known && crate::output::CSV_COLUMNS.contains(&n.as_str()) {
+            return Err(err(format!(
+                "telemetry channel `{n}` has the name of a column of trajectory.csv"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// One landing, stepped in fixed time steps.
 pub struct Sim {
     scenario: Scenario,
-    kind: ControllerKind,
     params: UavParams,
     ship: ShipMotion,
     reference: Reference,
@@ -240,6 +397,7 @@ pub struct Sim {
     step: u64,
     mode: Mode,
     last_control: ControlOutput,
+    last_telemetry: Vec<f64>,
     applied_sum_n: DVec3,
     applied_count: u32,
     last_ref: RefState,
@@ -247,6 +405,7 @@ pub struct Sim {
     last_drag_n: DVec3,
     stop_at_s: f64,
     samples: Vec<Sample>,
+    telemetry: Telemetry,
     touchdown: Option<Touchdown>,
     touchdown_gear_deck_m: DVec3,
     outcome: Option<Outcome>,
@@ -258,16 +417,39 @@ pub struct Sim {
 }
 
 impl Sim {
-    /// Sets up a landing of `scenario` flown by `kind`.
+    /// Sets up a landing of `scenario` flown by the built-in controller `kind` ([`control::build`] with the
+    /// scenario's `controller` section, its nominal mass, gravity and control period).
     pub fn new(scenario: &Scenario, kind: ControllerKind) -> Result<Sim, SimError> {
-        scenario.validate().map_err(|e| {
-            SimError::Invalid(
-                e.iter()
-                    .map(|x| x.to_string())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            )
-        })?;
+        validate(scenario)?;
+        let controller_mass_kg = scenario
+            .controller
+            .nominal_mass_kg
+            .unwrap_or(UavParams::from_config(&scenario.uav).mass_kg);
+        let controller = control::build(
+            kind,
+            &scenario.controller,
+            controller_mass_kg,
+            scenario.simulation.gravity_mps2,
+            scenario.control_period_s(),
+        );
+        Sim::set_up(scenario, controller)
+    }
+
+    /// Sets up a landing of `scenario` flown by `controller`, which may be any law, the crate's or the caller's. It
+    /// is trimmed and updated at `simulation.control_rate_hz`; its telemetry channels are logged.
+    pub fn with_controller(
+        scenario: &Scenario,
+        controller: Box<dyn Controller>,
+    ) -> Result<Sim, SimError> {
+        validate(scenario)?;
+        Sim::set_up(scenario, controller)
+    }
+
+    /// The set-up of a validated scenario.
+    fn set_up(scenario: &Scenario, mut controller: Box<dyn Controller>) -> Result<Sim, SimError> {
+        let channels = controller.channels();
+        check_channels(controller.name(), &channels)?;
+        let mut last_telemetry = vec![0.0; channels.len()];
         let s = scenario.clone();
         let params = UavParams::from_config(&s.uav);
         let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
@@ -275,17 +457,8 @@ impl Sim {
         let wind = WindField::for_scenario(&s, &ship);
         let dt_s = 1.0 / s.simulation.physics_rate_hz;
         let steps_per_control = s.steps_per_control() as u64;
-        let control_dt = dt_s * steps_per_control as f64;
         let steps_per_log =
             ((s.simulation.physics_rate_hz / s.simulation.log_rate_hz).round() as u64).max(1);
-        let controller_mass_kg = s.controller.nominal_mass_kg.unwrap_or(params.mass_kg);
-        let mut controller = control::make(
-            kind,
-            &s.controller,
-            controller_mass_kg,
-            s.simulation.gravity_mps2,
-            control_dt,
-        );
         let r0 = reference.at(0.0);
         let desired_attitude = DQuat::from_rotation_z(ship.heading_rad());
         let uav0 = BodyState {
@@ -308,13 +481,16 @@ impl Sim {
         let drag0_n = vehicle.aero_force_n(&uav0, wind0_mps, s.simulation.air_density_kgpm3);
         controller.trim(drag0_n);
         let weight0_n = DVec3::new(0.0, 0.0, params.mass_kg * s.simulation.gravity_mps2);
-        let first = controller.update(&ControlInput {
-            t_s: 0.0,
-            position_m: uav0.position_m,
-            velocity_mps: uav0.velocity_mps,
-            reference: r0.jet,
-            applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
-        });
+        let first = controller.update(
+            &ControlInput {
+                t_s: 0.0,
+                position_m: uav0.position_m,
+                velocity_mps: uav0.velocity_mps,
+                reference: r0.jet,
+                applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
+            },
+            &mut last_telemetry,
+        );
         vehicle.trim(first.force_cmd_n);
         let st0 = ship.state(0.0);
         let world = World::new(
@@ -334,7 +510,6 @@ impl Sim {
             ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
         let stop_at_s = s.simulation.end_time_s;
         let mut sim = Sim {
-            kind,
             params,
             ship,
             reference,
@@ -348,6 +523,7 @@ impl Sim {
             step: 0,
             mode: Mode::Approach,
             last_control: first,
+            last_telemetry,
             applied_sum_n: DVec3::ZERO,
             applied_count: 0,
             last_ref: r0,
@@ -355,6 +531,7 @@ impl Sim {
             last_drag_n: DVec3::ZERO,
             stop_at_s,
             samples: Vec::with_capacity(capacity),
+            telemetry: Telemetry::new(channels, capacity),
             touchdown: None,
             touchdown_gear_deck_m: DVec3::ZERO,
             outcome: None,
@@ -454,13 +631,16 @@ impl Sim {
             }
             match self.mode {
                 Mode::Approach => {
-                    self.last_control = self.controller.update(&ControlInput {
-                        t_s: t,
-                        position_m: uav.position_m,
-                        velocity_mps: uav.velocity_mps,
-                        reference: self.last_ref.jet,
-                        applied_force_n: applied_mean,
-                    });
+                    self.last_control = self.controller.update(
+                        &ControlInput {
+                            t_s: t,
+                            position_m: uav.position_m,
+                            velocity_mps: uav.velocity_mps,
+                            reference: self.last_ref.jet,
+                            applied_force_n: applied_mean,
+                        },
+                        &mut self.last_telemetry,
+                    );
                     self.vehicle.command(self.last_control.force_cmd_n);
                 }
                 Mode::Touchdown => {
@@ -716,14 +896,9 @@ impl Sim {
             error_m: uav.position_m - r.jet.p,
             wind_mps: self.last_wind_mps,
             disturbance_n: self.last_drag_n,
-            disturbance_estimate_n: self
-                .last_control
-                .disturbance_estimate_n
-                .unwrap_or(DVec3::ZERO),
             force_cmd_n: self.last_control.force_cmd_n,
             force_applied_n: self.vehicle.propulsion_n(),
             saturated: self.vehicle.saturated(),
-            sliding_surface_mps: self.last_control.sliding_surface_mps,
             deck_target_m: st.target.p,
             deck_roll_deg: st.roll_rad.to_degrees(),
             deck_pitch_deg: st.pitch_rad.to_degrees(),
@@ -733,6 +908,7 @@ impl Sim {
             touchdown_mode: self.mode == Mode::Touchdown,
             gear_on_deck: contacts,
         });
+        self.telemetry.push(&self.last_telemetry);
     }
 
     /// Runs to the end and returns the finished run.
@@ -757,11 +933,10 @@ impl Sim {
                 on_deck_at_end: self.gear_on_flight_deck(&now),
             }
         });
-        let observer_gain =
-            (self.kind == ControllerKind::SmcDob).then_some(self.scenario.controller.observer_gain);
         Run {
             scenario_name: self.scenario.name.clone(),
-            controller: self.kind,
+            controller: self.controller.name().to_string(),
+            parameters: self.controller.parameters(),
             touchdown: self.touchdown,
             after,
             outcome: self.outcome.unwrap_or(Outcome::Timeout),
@@ -769,15 +944,32 @@ impl Sim {
             sim_time_s: self.time_s(),
             steps: self.step,
             gusts: self.wind.gusts().to_vec(),
-            observer_gain,
             nominal_touchdown_s: self.reference.touchdown_s(),
             glide_end_s: self.reference.glide_end_s(),
             samples: self.samples,
+            telemetry: self.telemetry,
         }
     }
 }
 
-/// Flies one landing of `scenario` with `kind` to the end.
+/// Flies one landing of `scenario` with the built-in controller `kind` to the end.
 pub fn run(scenario: &Scenario, kind: ControllerKind) -> Result<Run, SimError> {
     Ok(Sim::new(scenario, kind)?.run())
+}
+
+/// Flies one landing of `scenario` with `controller` to the end; see [`Sim::with_controller`].
+pub fn run_with(scenario: &Scenario, controller: Box<dyn Controller>) -> Result<Run, SimError> {
+    Ok(Sim::with_controller(scenario, controller)?.run())
+}
+
+/// The scenario's validation, as a [`SimError`].
+fn validate(scenario: &Scenario) -> Result<(), SimError> {
+    scenario.validate().map_err(|e| {
+        SimError::Invalid(
+            e.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join("; "),
+        )
+    })
 }

@@ -12,7 +12,8 @@ fn settle(kind: ControllerKind, d: DVec3, t_end: f64) -> DVec3 {
     let m = s.uav.mass_kg;
     let g = s.simulation.gravity_mps2;
     let h = 1.0 / s.simulation.control_rate_hz;
-    let mut c = control::make(kind, &s.controller, m, g, h);
+    let mut c = control::build(kind, &s.controller, m, g, h);
+    let mut telemetry = vec![0.0; c.channels().len()];
     let fg = DVec3::new(0.0, 0.0, -m * g);
     let reference = Jet3 {
         p: DVec3::new(10.0, -5.0, 30.0),
@@ -23,13 +24,16 @@ fn settle(kind: ControllerKind, d: DVec3, t_end: f64) -> DVec3 {
     let mut applied = -fg;
     let sub = 20;
     for k in 0..(t_end / h) as usize {
-        let out = c.update(&ControlInput {
-            t_s: k as f64 * h,
-            position_m: p,
-            velocity_mps: v,
-            reference,
-            applied_force_n: applied,
-        });
+        let out = c.update(
+            &ControlInput {
+                t_s: k as f64 * h,
+                position_m: p,
+                velocity_mps: v,
+                reference,
+                applied_force_n: applied,
+            },
+            &mut telemetry,
+        );
         applied = out.force_cmd_n;
         for _ in 0..sub {
             let a = (applied + fg + d) / m;

@@ -475,7 +475,7 @@ fn sea_state_5_preset_lands_with_smc_dob_and_is_deterministic() {
     assert!(var.sqrt() > 0.5, "{}", var.sqrt());
     // same seed, same bytes; another seed, another turbulence
     let again = sim::run(&s, ControllerKind::SmcDob).unwrap();
-    let csv = |r: &sim::Run| shipland::output::trajectory_csv(&r.samples);
+    let csv = |r: &sim::Run| shipland::output::trajectory_csv(&r.samples, &r.telemetry);
     assert_eq!(csv(&run), csv(&again));
     let mut other = s.clone();
     other.simulation.seed = 2;

@@ -23,7 +23,11 @@ fn runs() -> &'static Vec<(Run, Summary)> {
 }
 
 fn summary(kind: ControllerKind) -> &'static Summary {
-    &runs().iter().find(|(r, _)| r.controller == kind).unwrap().1
+    &runs()
+        .iter()
+        .find(|(r, _)| r.controller == kind.name())
+        .unwrap()
+        .1
 }
 
 fn gust_max(s: &Summary) -> f64 {
@@ -125,10 +129,10 @@ fn same_scenario_gives_identical_bytes() {
     let s = Scenario::paper();
     let a = sim::run(&s, ControllerKind::SmcDob).unwrap();
     let (run, summary) = &runs()[0];
-    assert_eq!(run.controller, ControllerKind::SmcDob);
+    assert_eq!(run.controller, ControllerKind::SmcDob.name());
     assert_eq!(
-        output::trajectory_csv(&a.samples),
-        output::trajectory_csv(&run.samples)
+        output::trajectory_csv(&a.samples, &a.telemetry),
+        output::trajectory_csv(&run.samples, &run.telemetry)
     );
     assert_eq!(
         output::summary_json(&metrics::summarize(&a, 1)),
@@ -250,7 +254,11 @@ fn a_gust_after_the_touchdown_has_no_figures() {
 #[test]
 fn the_trimmed_start_has_no_transient() {
     for kind in [ControllerKind::SmcDob, ControllerKind::Pid] {
-        let run = &runs().iter().find(|(r, _)| r.controller == kind).unwrap().0;
+        let run = &runs()
+            .iter()
+            .find(|(r, _)| r.controller == kind.name())
+            .unwrap()
+            .0;
         let start = run
             .samples
             .iter()

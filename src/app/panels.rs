@@ -154,7 +154,7 @@ fn readouts_ui(ui: &mut egui::Ui, state: &AppState) {
     ui.horizontal(|ui| {
         ui.label("Outcome:");
         ui.label(RichText::new(outcome).strong().color(color));
-        ui.label(format!("({}, {})", v.scenario.name, v.kind.name()));
+        ui.label(format!("({}, {})", v.scenario.name, v.run.controller));
     });
     if let Some(r) = &s.reason {
         ui.label(RichText::new(r).small());
@@ -507,7 +507,7 @@ fn compare_ui(ui: &mut egui::Ui, state: &mut AppState, actions: &mut UiActions) 
     if let Some(c) = &state.compare {
         ui.label(format!(
             "{}: {}, max error {:.3} m",
-            c.kind.name(),
+            c.run.controller,
             c.summary.outcome.name(),
             c.summary.tracking.max_error_m
         ));

@@ -32,7 +32,9 @@ pub fn plots_ui(ui: &mut egui::Ui, state: &mut AppState) {
     let h = ((ui.available_height() - 4.0 * (2.0 * gap + 18.0) - 24.0) / 4.0).max(60.0);
     let mut new_t = None;
     let link = ui.scope_id().with("time_axis");
-    let cmp_name = compare.map(|c| c.kind.name()).unwrap_or_default();
+    let cmp_name = compare
+        .map(|c| c.run.controller.as_str())
+        .unwrap_or_default();
     let frame = PlotFrame {
         h,
         end,

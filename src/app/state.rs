@@ -119,7 +119,8 @@ impl PlotData {
         let s = &run.samples;
         let t: Vec<f64> = s.iter().map(|x| x.t_s).collect();
         let d = |f: &dyn Fn(usize) -> f64| decimate(&t, f, MAX_PLOT_POINTS);
-        let has_observer = run.observer_gain.is_some();
+        let dhat = run.disturbance_estimate_n();
+        let has_observer = dhat.present();
         let mut saturated_s = Vec::new();
         let mut open: Option<f64> = None;
         for x in s {
@@ -148,7 +149,7 @@ impl PlotData {
             disturbance_n: [0, 1, 2].map(|k| d(&|i| s[i].disturbance_n[k])),
             estimate_n: [0, 1, 2].map(|k| {
                 if has_observer {
-                    d(&|i| s[i].disturbance_estimate_n[k])
+                    d(&|i| dhat.at(i)[k])
                 } else {
                     Vec::new()
                 }
@@ -422,7 +423,7 @@ impl AppState {
                 self.status = format!(
                     "{} with {}: {} ({:.2} s to compute)",
                     main.scenario.name,
-                    main.kind.name(),
+                    main.run.controller,
                     main.summary.outcome.name(),
                     main.compute_s
                 );

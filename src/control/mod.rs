@@ -1,10 +1,14 @@
-//! Controllers behind one interface: `update(input) -> output`, called at the control rate.
+//! Controllers behind one interface: `update(input, telemetry) -> output`, called at the control rate, with named
+//! telemetry channels the loop logs beside its samples (see [`Controller`]).
 //!
 //! - [`SmcController`] with [`DisturbanceObserver`]: the paper's law (`smc-dob`), or without compensation (`smc`);
 //! - [`PidController`]: a cascaded PID with integral action, the practitioner's baseline (`pid`).
 //!
 //! Controllers see only what a flight computer has: time, the measured position and velocity, the reference, and the
 //! force its own propulsion applied over the last interval. They know nothing of the wind model or of rapier.
+//!
+//! [`build`] is the registry of the built-in laws a scenario or the command line names by
+//! [`ControllerKind`]; the rest of the crate knows a controller only by its name, channels and parameters.
 
 mod observer;
 mod pid;
@@ -38,27 +42,60 @@ pub struct ControlInput {
 pub struct ControlOutput {
     /// The commanded control force F_c (world frame), before saturation.
     pub force_cmd_n: DVec3,
-    /// The disturbance estimate F̂_d, if the controller has an observer.
-    pub disturbance_estimate_n: Option<DVec3>,
-    /// The sliding surface s = e_v + K_p e_p (for the PID, its equivalent e_v + K_pos e_p).
-    pub sliding_surface_mps: DVec3,
 }
 
+/// The well-known channel names of a disturbance estimate F̂_d (N, world frame). A controller that declares them has
+/// them logged in `trajectory.csv`'s `dist_hat_*_n` columns and drawn as "the estimate" by the report and the app.
+pub const DISTURBANCE_ESTIMATE_N: [&str; 3] = ["dist_hat_x_n", "dist_hat_y_n", "dist_hat_z_n"];
+
+/// The well-known channel names of a sliding surface s = e_v + K_p e_p (m/s, world frame), logged in the `s_*_mps`
+/// columns. The PID logs its equivalent e_v + K_pos e_p there.
+pub const SLIDING_SURFACE_MPS: [&str; 3] = ["s_x_mps", "s_y_mps", "s_z_mps"];
+
+/// The name of the parameter that gives an observer's bandwidth L (1/s); the summary's `observer.gain_per_s`.
+pub const OBSERVER_GAIN_PER_S: &str = "observer_gain_per_s";
+
 /// A position controller: force command from state and reference.
+///
+/// Besides its command, a controller logs what it wants to show: it declares named telemetry channels once, at setup
+/// ([`Controller::channels`], names with their units such as `dist_hat_x_n` or `s_x_mps`), and at each update writes
+/// their values into a slice of that length the loop has allocated beforehand (nothing is allocated per update). The
+/// log keeps one row of them per sample; `trajectory.csv` has the well-known ones ([`DISTURBANCE_ESTIMATE_N`],
+/// [`SLIDING_SURFACE_MPS`]) in their fixed columns and any other after the last column.
+///
+/// A library user flies a law of their own with [`crate::sim::Sim::with_controller`]: nothing in the crate needs to
+/// know it.
 pub trait Controller: Send {
-    /// One update at the control rate.
-    fn update(&mut self, input: &ControlInput) -> ControlOutput;
-    /// The controller's name (`smc-dob`, `smc`, `pid`).
-    fn name(&self) -> &'static str;
+    /// The controller's name (`smc-dob`, `smc`, `pid`, or a user's own), as the summary and the report give it.
+    fn name(&self) -> &str;
+    /// The names of its telemetry channels, in the order [`Controller::update`] writes them. Asked once, before the
+    /// first update. The default declares none.
+    fn channels(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// One update at the control rate: the command, with the channels' values written into `telemetry` (as long as
+    /// [`Controller::channels`]; it holds the values of the previous update, zeros before the first).
+    fn update(&mut self, input: &ControlInput, telemetry: &mut [f64]) -> ControlOutput;
     /// Trims the controller, before its first update, for steady flight against `disturbance_n`: the aerodynamic
     /// force the vehicle has been flying against up to t = 0. A flight computer in steady flight has converged on it:
     /// an observer starts from it as its estimate, an integrator from the state that cancels it. The default does
     /// nothing (a law without such state meets the disturbance as it is).
     fn trim(&mut self, _disturbance_n: DVec3) {}
+    /// Scalar parameters the summary reports, as `(name, value)`, asked once at the end of a run: for now
+    /// [`OBSERVER_GAIN_PER_S`]. The default reports none.
+    fn parameters(&self) -> Vec<(String, f64)> {
+        Vec::new()
+    }
 }
 
-/// Builds the controller of a kind for a vehicle of `mass_kg` under gravity `gravity_mps2`, updated every `dt_s`.
-pub fn make(
+/// The channel names of a vector of three components.
+pub(crate) fn names3(names: &'static [&'static str; 3]) -> impl Iterator<Item = String> {
+    names.iter().map(|n| n.to_string())
+}
+
+/// Builds the built-in controller of a kind for a vehicle of `mass_kg` under gravity `gravity_mps2`, updated every
+/// `dt_s`: the registry behind [`crate::scenario::ControllerKind`].
+pub fn build(
     kind: ControllerKind,
     c: &ControllerConfig,
     mass_kg: f64,

@@ -2,7 +2,7 @@
 //! into a velocity command `v_r = v_d − K_pos e_p`, the inner PI loop turns the velocity error into an acceleration
 //! `a_c = a_d − K_vel (v − v_r) − K_i ∫(v − v_r) dt` (integral clamped for anti-windup), and `F_c = m a_c − F_g`.
 
-use super::{ControlInput, ControlOutput, Controller};
+use super::{ControlInput, ControlOutput, Controller, SLIDING_SURFACE_MPS, names3};
 use glam::DVec3;
 
 /// Cascaded position-velocity PID.
@@ -43,7 +43,12 @@ impl PidController {
 }
 
 impl Controller for PidController {
-    fn update(&mut self, input: &ControlInput) -> ControlOutput {
+    /// The surface-like e_v + K_pos e_p, in the sliding surface's columns.
+    fn channels(&self) -> Vec<String> {
+        names3(&SLIDING_SURFACE_MPS).collect()
+    }
+
+    fn update(&mut self, input: &ControlInput, telemetry: &mut [f64]) -> ControlOutput {
         let e_p = input.position_m - input.reference.p;
         let e_v = input.velocity_mps - input.reference.v;
         let e_vr = e_v + self.kp_pos * e_p;
@@ -58,11 +63,10 @@ impl Controller for PidController {
         }
         let a_c = input.reference.a - self.kp_vel * e_vr - self.ki_vel * self.integral;
         let force = self.mass_kg * a_c - self.gravity_force_n;
-        ControlOutput {
-            force_cmd_n: force,
-            disturbance_estimate_n: None,
-            sliding_surface_mps: e_vr,
+        for (slot, v) in telemetry.iter_mut().zip(e_vr.to_array()) {
+            *slot = v;
         }
+        ControlOutput { force_cmd_n: force }
     }
 
     /// The integral that cancels `disturbance_n` at zero error: `m K_i ∫ = F_d` per axis (within the anti-windup
@@ -77,7 +81,7 @@ impl Controller for PidController {
         }
     }
 
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "pid"
     }
 }

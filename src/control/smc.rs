@@ -3,7 +3,10 @@
 //! With the observer it is `smc-dob`; with `F̂_d = 0` it is `smc`, the paper's "without compensation", whose steady
 //! error under a constant disturbance d is `d / (m K_p K_d)` per axis.
 
-use super::{ControlInput, ControlOutput, Controller, DisturbanceObserver};
+use super::{
+    ControlInput, ControlOutput, Controller, DISTURBANCE_ESTIMATE_N, DisturbanceObserver,
+    OBSERVER_GAIN_PER_S, SLIDING_SURFACE_MPS, names3,
+};
 use glam::DVec3;
 
 /// Sliding-mode trajectory tracking with optional disturbance compensation.
@@ -36,7 +39,16 @@ impl SmcController {
 }
 
 impl Controller for SmcController {
-    fn update(&mut self, input: &ControlInput) -> ControlOutput {
+    /// With the observer: F̂_d, then s; without: s.
+    fn channels(&self) -> Vec<String> {
+        let dhat = self.observer.is_some().then_some(&DISTURBANCE_ESTIMATE_N);
+        dhat.into_iter()
+            .flat_map(names3)
+            .chain(names3(&SLIDING_SURFACE_MPS))
+            .collect()
+    }
+
+    fn update(&mut self, input: &ControlInput, telemetry: &mut [f64]) -> ControlOutput {
         let e_p = input.position_m - input.reference.p;
         let e_v = input.velocity_mps - input.reference.v;
         let s = e_v + self.kp * e_p;
@@ -49,11 +61,11 @@ impl Controller for SmcController {
             - m * self.kp * e_v
             - m * self.kd * s
             - estimate.unwrap_or(DVec3::ZERO);
-        ControlOutput {
-            force_cmd_n: force,
-            disturbance_estimate_n: estimate,
-            sliding_surface_mps: s,
+        let values = estimate.into_iter().chain([s]).flat_map(|v| v.to_array());
+        for (slot, v) in telemetry.iter_mut().zip(values) {
+            *slot = v;
         }
+        ControlOutput { force_cmd_n: force }
     }
 
     fn trim(&mut self, disturbance_n: DVec3) {
@@ -62,11 +74,18 @@ impl Controller for SmcController {
         }
     }
 
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         if self.observer.is_some() {
             "smc-dob"
         } else {
             "smc"
         }
+    }
+
+    fn parameters(&self) -> Vec<(String, f64)> {
+        self.observer
+            .iter()
+            .map(|o| (OBSERVER_GAIN_PER_S.to_string(), o.gain()))
+            .collect()
     }
 }

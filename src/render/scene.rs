@@ -140,7 +140,7 @@ impl Scene {
         let u = &scenario.uav;
         Scene {
             scenario_name: scenario.name.clone(),
-            controller: run.controller.name().to_string(),
+            controller: run.controller.clone(),
             outcome: run.outcome.name().to_string(),
             start_m: Vec3::from_array(scenario.approach.start_m.map(|x| x as f32)),
             gusts,

@@ -7,20 +7,41 @@ use super::plots::{
 };
 use super::{ControllerRun, FIGURE_FILES, FIGURE_SIZE_PX, UubCheck};
 use crate::metrics::approach_samples;
-use crate::scenario::{ControllerKind, Scenario};
+use crate::scenario::Scenario;
 use crate::ship::{ShipMotion, ShipPartKind};
 use crate::sim::Sample;
 use glam::DVec3;
 use plotters::prelude::*;
 
-/// The colour a controller is drawn in everywhere.
-pub fn controller_color(kind: ControllerKind) -> RGBColor {
-    match kind {
-        ControllerKind::SmcDob => GREEN,
-        ControllerKind::Smc => BLUE,
-        ControllerKind::Pid => PURPLE,
+/// The colours of the built-in controllers, by name; any other is drawn in one of [`OTHER_COLORS`].
+pub const CONTROLLER_COLORS: [(&str, RGBColor); 3] =
+    [("smc-dob", GREEN), ("smc", BLUE), ("pid", PURPLE)];
+
+/// The palette of controllers not in [`CONTROLLER_COLORS`], chosen by a hash of the name (the same name always
+/// gets the same colour).
+pub const OTHER_COLORS: [RGBColor; 4] = [
+    ORANGE,
+    RGBColor(0, 150, 150),
+    RGBColor(150, 90, 40),
+    RGBColor(200, 60, 140),
+];
+
+/// The colour a controller is drawn in everywhere, by its name.
+pub fn controller_color(name: &str) -> RGBColor {
+    match CONTROLLER_COLORS.iter().find(|(n, _)| *n == name) {
+        Some(&(_, c)) => c,
+        None => {
+            // FNV-1a: stable across runs and platforms
+            let h = name.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+                (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+            });
+            OTHER_COLORS[(h % OTHER_COLORS.len() as u64) as usize]
+        }
     }
 }
+
+/// The name of the run drawn as the main one when flown.
+const MAIN_CONTROLLER: &str = "smc-dob";
 
 /// Renders all seven figures: `(file name, PNG bytes)` in [`FIGURE_FILES`] order.
 pub fn render_all(
@@ -62,14 +83,14 @@ fn gust_windows(runs: &[ControllerRun]) -> Vec<Window> {
         .collect()
 }
 
-/// The run of `kind`, if it was flown.
-fn find(runs: &[ControllerRun], kind: ControllerKind) -> Option<&ControllerRun> {
-    runs.iter().find(|r| r.run.controller == kind)
+/// The run of the controller `name`, if it was flown.
+fn find<'a>(runs: &'a [ControllerRun], name: &str) -> Option<&'a ControllerRun> {
+    runs.iter().find(|r| r.run.controller == name)
 }
 
 /// The main run: `smc-dob` if flown, else the first.
 fn main_run(runs: &[ControllerRun]) -> &ControllerRun {
-    find(runs, ControllerKind::SmcDob).unwrap_or(&runs[0])
+    find(runs, MAIN_CONTROLLER).unwrap_or(&runs[0])
 }
 
 fn approach_end_s(runs: &[ControllerRun]) -> f64 {
@@ -85,10 +106,19 @@ fn series_of(
     f: impl Fn(&Sample) -> f64,
 ) -> Series {
     Series::new(
-        format!("{}{label_suffix}", cr.run.controller.name()),
-        controller_color(cr.run.controller),
+        format!("{}{label_suffix}", cr.run.controller),
+        controller_color(&cr.run.controller),
         plots::points(samples, |s| s.t_s, f),
     )
+}
+
+/// `(t, f(i, sample))` for each sample, with its index `i` into the run's log (for the telemetry beside it).
+fn indexed_points(samples: &[Sample], f: impl Fn(usize, &Sample) -> f64) -> Vec<(f64, f64)> {
+    samples
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.t_s, f(i, s)))
+        .collect()
 }
 
 fn itp_marker(runs: &[ControllerRun]) -> Vec<Marker> {
@@ -156,9 +186,10 @@ pub fn velocity_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
 
 /// `disturbance_estimate.png`: true drag force against the observer's estimate, and the estimation error.
 pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
-    let obs = runs.iter().find(|r| r.run.observer_gain.is_some());
+    let obs = runs.iter().find(|r| r.run.observer_gain().is_some());
     let cr = obs.unwrap_or(&runs[0]);
     let samples = approach_samples(&cr.run);
+    let dhat = cr.run.disturbance_estimate_n();
     let mut panels = Vec::new();
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         let mut series = vec![Series::new(
@@ -171,7 +202,7 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
                 Series::new(
                     "estimate F̂_d",
                     GREEN,
-                    plots::points(samples, |s| s.t_s, |s| s.disturbance_estimate_n[i]),
+                    indexed_points(samples, |j, _| dhat.at(j)[i]),
                 )
                 .dashed()
                 .width(3),
@@ -185,23 +216,19 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
             vec![Series::new(
                 "estimation error",
                 RED,
-                plots::points(
-                    samples,
-                    |s| s.t_s,
-                    |s| (s.disturbance_n - s.disturbance_estimate_n).length(),
-                ),
+                indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
             )],
         ));
     }
     let title = match obs {
         Some(o) => format!(
             "Wind disturbance force and its estimate by the disturbance observer ({}, L = {:.0} 1/s)",
-            o.run.controller.name(),
-            o.run.observer_gain.unwrap_or(0.0)
+            o.run.controller,
+            o.run.observer_gain().unwrap_or(0.0)
         ),
         None => format!(
             "Wind disturbance force ({}; no run with an observer was asked for)",
-            cr.run.controller.name()
+            cr.run.controller
         ),
     };
     TimeSeriesFigure {
@@ -256,20 +283,23 @@ fn envelope_series(u: &UubCheck, samples: &[Sample]) -> Option<Series> {
 pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFigure {
     let mut panels = Vec::new();
     for u in uub {
-        let Some(cr) = runs
-            .iter()
-            .find(|r| r.run.controller.name() == u.controller)
-        else {
+        let Some(cr) = runs.iter().find(|r| r.run.controller == u.controller) else {
             continue;
         };
         let Some(w) = approach_window(u) else {
             continue;
         };
         let samples = approach_samples(&cr.run);
-        let observer = cr.run.observer_gain.is_some();
-        let mut series = vec![series_of(cr, samples, "  ‖s‖", |s| {
-            s.sliding_surface_mps.length()
-        })];
+        let observer = cr.run.observer_gain().is_some();
+        let (surface, dhat) = (
+            cr.run.sliding_surface_mps(),
+            cr.run.disturbance_estimate_n(),
+        );
+        let mut series = vec![Series::new(
+            format!("{}  ‖s‖", cr.run.controller),
+            controller_color(&cr.run.controller),
+            indexed_points(samples, |j, _| surface.at(j).length()),
+        )];
         series.push(hline(
             format!(
                 "ultimate bound δ/(m λ) = {:.3} m/s (δ with the actuator lag)",
@@ -301,24 +331,14 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
                 Series::new(
                     "‖F_d − F̂_d‖ (estimation error)",
                     BLACK,
-                    plots::points(
-                        samples,
-                        |s| s.t_s,
-                        |s| (s.disturbance_n - s.disturbance_estimate_n).length(),
-                    ),
+                    indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
                 ),
                 Series::new(
                     "‖Δ‖ = ‖F_d − F̂_d + F_applied − F_cmd‖",
                     RED,
-                    plots::points(
-                        samples,
-                        |s| s.t_s,
-                        |s| {
-                            (s.disturbance_n - s.disturbance_estimate_n + s.force_applied_n
-                                - s.force_cmd_n)
-                                .length()
-                        },
-                    ),
+                    indexed_points(samples, |j, s| {
+                        (s.disturbance_n - dhat.at(j) + s.force_applied_n - s.force_cmd_n).length()
+                    }),
                 )
                 .width(1),
                 hline(
@@ -346,9 +366,12 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
             "‖e_v + K e_p‖ (m/s)",
             runs.iter()
                 .map(|r| {
-                    series_of(r, approach_samples(&r.run), "", |s| {
-                        s.sliding_surface_mps.length()
-                    })
+                    let surface = r.run.sliding_surface_mps();
+                    Series::new(
+                        r.run.controller.clone(),
+                        controller_color(&r.run.controller),
+                        indexed_points(approach_samples(&r.run), |j, _| surface.at(j).length()),
+                    )
                 })
                 .collect(),
         ));
@@ -385,7 +408,7 @@ pub fn control_force(scenario: &Scenario, runs: &[ControllerRun]) -> TimeSeriesF
             .collect();
         series.push(
             Series::new(
-                format!("{} commanded", main.run.controller.name()),
+                format!("{} commanded", main.run.controller),
                 BLACK,
                 plots::points(approach_samples(&main.run), |s| s.t_s, |s| s.force_cmd_n[i]),
             )
@@ -405,7 +428,7 @@ pub fn control_force(scenario: &Scenario, runs: &[ControllerRun]) -> TimeSeriesF
         .collect();
     norm.push(
         Series::new(
-            format!("{} ‖F_applied‖", main.run.controller.name()),
+            format!("{} ‖F_applied‖", main.run.controller),
             BLACK,
             plots::points(
                 approach_samples(&main.run),
@@ -536,7 +559,7 @@ fn path_panel(
     area: &Area,
     caption: &str,
     nominal: &[DVec3],
-    paths: &[(ControllerKind, Vec<DVec3>)],
+    paths: &[(&str, Vec<DVec3>)],
     start: Option<DVec3>,
     target: DVec3,
     edges: &[[DVec3; 2]],
@@ -555,8 +578,7 @@ fn path_panel(
         out
     };
     let nominal = thin(nominal);
-    let paths: Vec<(ControllerKind, Vec<DVec3>)> =
-        paths.iter().map(|(k, v)| (*k, thin(v))).collect();
+    let paths: Vec<(&str, Vec<DVec3>)> = paths.iter().map(|(k, v)| (*k, thin(v))).collect();
     let mut r = Range3::new();
     for p in nominal
         .iter()
@@ -610,15 +632,15 @@ fn path_panel(
             .map_err(&e)?;
     }
     // the main run last, on top
-    let mut order: Vec<&(ControllerKind, Vec<DVec3>)> = paths.iter().collect();
-    order.sort_by_key(|(k, _)| *k == ControllerKind::SmcDob);
+    let mut order: Vec<&(&str, Vec<DVec3>)> = paths.iter().collect();
+    order.sort_by_key(|(k, _)| *k == MAIN_CONTROLLER);
     for (k, v) in order {
-        let c = controller_color(*k);
-        let w = if *k == ControllerKind::SmcDob { 3 } else { 2 };
+        let c = controller_color(k);
+        let w = if *k == MAIN_CONTROLLER { 3 } else { 2 };
         chart
             .draw_series(LineSeries::new(v.iter().map(|p| p3(*p)), c.stroke_width(w)))
             .map_err(&e)?
-            .label(format!("{} (flown)", k.name()))
+            .label(format!("{k} (flown)"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3)));
     }
     // the nominal path dashed over the flown ones, so both show where they coincide
@@ -699,11 +721,11 @@ fn trajectory_3d(
     let approach = |r: &ControllerRun| approach_samples(&r.run).to_vec();
     let main_samples = approach(main);
     let nominal: Vec<DVec3> = main_samples.iter().map(|s| s.ref_position_m).collect();
-    let paths: Vec<(ControllerKind, Vec<DVec3>)> = runs
+    let paths: Vec<(&str, Vec<DVec3>)> = runs
         .iter()
         .map(|r| {
             (
-                r.run.controller,
+                r.run.controller.as_str(),
                 approach(r).iter().map(|s| s.position_m).collect(),
             )
         })
@@ -743,8 +765,10 @@ fn trajectory_3d(
         .filter(|s| s.t_s >= t0)
         .map(rel_ref)
         .collect();
-    let paths_z: Vec<(ControllerKind, Vec<DVec3>)> =
-        runs.iter().map(|r| (r.run.controller, zoom(r))).collect();
+    let paths_z: Vec<(&str, Vec<DVec3>)> = runs
+        .iter()
+        .map(|r| (r.run.controller.as_str(), zoom(r)))
+        .collect();
     let mean_td = ship.target_mean(t_td).p;
     let deck_edges = ship_edges(&ship, |p| st.origin_m + st.world_from_ship * p - mean_td);
     path_panel(
@@ -779,7 +803,7 @@ fn touchdown(
         &format!(
             "Touchdown: the last {:.0} s (first contact of {} at t = {t_td:.2} s)",
             x_range.1 - x_range.0,
-            main_run(runs).run.controller.name()
+            main_run(runs).run.controller
         ),
     )?;
     let cells = body.split_evenly((2, 2));
@@ -796,7 +820,7 @@ fn touchdown(
         .filter_map(|r| r.summary.touchdown.as_ref().map(|t| (r, t)))
         .take(1)
         .map(|(r, t)| Marker {
-            label: format!("{} contact ", r.run.controller.name()),
+            label: format!("{} contact ", r.run.controller),
             t_s: t.time_s,
         })
         .collect();
@@ -866,8 +890,8 @@ fn touchdown(
                 format!(": {:.3} m/s at contact", t.sink_rate_mps)
             });
             Series::new(
-                format!("{}{at}", r.run.controller.name()),
-                controller_color(r.run.controller),
+                format!("{}{at}", r.run.controller),
+                controller_color(&r.run.controller),
                 pts,
             )
         })
@@ -994,7 +1018,7 @@ fn deck_top_view(
     }
     let target_ship = ship.geometry.target_ship_m;
     for r in runs {
-        let col = controller_color(r.run.controller);
+        let col = controller_color(&r.run.controller);
         let track: Vec<(f64, f64)> = r
             .run
             .samples
@@ -1020,10 +1044,7 @@ fn deck_top_view(
                 .map_err(&e)?
                 .label(format!(
                     "{}: error {:.3} m (along {:+.3}, across {:+.3})",
-                    r.run.controller.name(),
-                    t.position_error_m,
-                    t.longitudinal_error_m,
-                    t.lateral_error_m
+                    r.run.controller, t.position_error_m, t.longitudinal_error_m, t.lateral_error_m
                 ))
                 .legend(move |(x, y)| Circle::new((x + 12, y), 5, col.filled()));
         }

@@ -15,6 +15,7 @@ use crate::metrics::{self, Summary};
 use crate::output::{self, OutputError};
 use crate::scenario::{ControllerKind, Scenario};
 use crate::sim::{self, Run, Sample, SimError};
+use glam::DVec3;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -127,22 +128,30 @@ pub struct UubCheck {
     pub holds_with_estimation_error_only: bool,
 }
 
+/// A sample of a UUB window with the controller's sliding surface and disturbance estimate at it.
+struct UubSample<'a> {
+    s: &'a Sample,
+    surface_mps: DVec3,
+    estimate_n: DVec3,
+}
+
 fn bound_check(
-    w: &[&Sample],
+    w: &[UubSample],
     lambda: f64,
     m: f64,
-    mismatch: impl Fn(&Sample) -> f64,
+    mismatch: impl Fn(&UubSample) -> f64,
 ) -> BoundCheck {
-    let delta = w.iter().map(|s| mismatch(s)).fold(0.0, f64::max);
+    let delta = w.iter().map(&mismatch).fold(0.0, f64::max);
     let bound = delta / (m * lambda);
-    let s0 = w.first().map_or(0.0, |s| s.sliding_surface_mps.length());
-    let t0 = w.first().map_or(0.0, |s| s.t_s);
+    let s0 = w.first().map_or(0.0, |x| x.surface_mps.length());
+    let t0 = w.first().map_or(0.0, |x| x.s.t_s);
     let mut worst = f64::NEG_INFINITY;
     let mut use_max = 0.0f64;
-    for s in w {
+    for x in w {
+        let s = x.s;
         let decay = (-lambda * (s.t_s - t0)).exp();
         let env = s0 * decay + bound * (1.0 - decay);
-        let n = s.sliding_surface_mps.length();
+        let n = x.surface_mps.length();
         worst = worst.max(n - env);
         if s.t_s > t0 && env > 0.0 {
             use_max = use_max.max(n / env);
@@ -157,11 +166,15 @@ fn bound_check(
     }
 }
 
-/// The UUB check of a sliding-mode run (`None` for `pid`, whose loop has no such surface).
+/// The UUB check of a sliding-mode run: one whose controller logs the sliding surface
+/// ([`crate::control::SLIDING_SURFACE_MPS`]); `None` for others and for `pid`, which logs there a surface-like signal of a
+/// loop the paper's bound does not cover.
 pub fn uub_check(scenario: &Scenario, cr: &ControllerRun) -> Option<UubCheck> {
-    if cr.run.controller == ControllerKind::Pid {
+    let surface = cr.run.sliding_surface_mps();
+    if cr.run.controller == "pid" || !surface.present() {
         return None;
     }
+    let dhat = cr.run.disturbance_estimate_n();
     let m = scenario.uav.mass_kg;
     let lambda = scenario
         .controller
@@ -179,28 +192,31 @@ pub fn uub_check(scenario: &Scenario, cr: &ControllerRun) -> Option<UubCheck> {
         .into_iter()
         .filter(|(_, a, b)| b > a)
         .map(|(name, a, b)| {
-            let w: Vec<&Sample> = approach
+            let w: Vec<UubSample> = approach
                 .iter()
-                .filter(|s| s.t_s >= a && s.t_s <= b)
+                .enumerate()
+                .filter(|(_, s)| s.t_s >= a && s.t_s <= b)
+                .map(|(i, s)| UubSample {
+                    s,
+                    surface_mps: surface.at(i),
+                    estimate_n: dhat.at(i),
+                })
                 .collect();
             UubWindow {
                 name,
                 start_s: a,
                 end_s: b,
-                s_start_mps: w.first().map_or(0.0, |s| s.sliding_surface_mps.length()),
-                max_s_mps: w
-                    .iter()
-                    .map(|s| s.sliding_surface_mps.length())
-                    .fold(0.0, f64::max),
-                estimation: bound_check(&w, lambda, m, |s| {
-                    (s.disturbance_n - s.disturbance_estimate_n).length()
+                s_start_mps: w.first().map_or(0.0, |x| x.surface_mps.length()),
+                max_s_mps: w.iter().map(|x| x.surface_mps.length()).fold(0.0, f64::max),
+                estimation: bound_check(&w, lambda, m, |x| {
+                    (x.s.disturbance_n - x.estimate_n).length()
                 }),
                 actuator_mismatch_n: w
                     .iter()
-                    .map(|s| (s.force_applied_n - s.force_cmd_n).length())
+                    .map(|x| (x.s.force_applied_n - x.s.force_cmd_n).length())
                     .fold(0.0, f64::max),
-                loop_mismatch: bound_check(&w, lambda, m, |s| {
-                    (s.disturbance_n - s.disturbance_estimate_n + s.force_applied_n - s.force_cmd_n)
+                loop_mismatch: bound_check(&w, lambda, m, |x| {
+                    (x.s.disturbance_n - x.estimate_n + x.s.force_applied_n - x.s.force_cmd_n)
                         .length()
                 }),
             }
@@ -208,7 +224,7 @@ pub fn uub_check(scenario: &Scenario, cr: &ControllerRun) -> Option<UubCheck> {
         .collect();
     let nonempty = !windows.is_empty();
     Some(UubCheck {
-        controller: cr.run.controller.name().to_string(),
+        controller: cr.run.controller.clone(),
         mass_kg: m,
         lambda_min_kd_per_s: lambda,
         holds: nonempty && windows.iter().all(|w| w.loop_mismatch.holds),
@@ -459,7 +475,7 @@ fn fmt_vec(v: [f64; 3], d: usize) -> String {
 /// The report's blocks: scenario, summary table, UUB check, figures.
 pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubCheck]) -> Vec<Block> {
     let mut b = Vec::new();
-    let names: Vec<&str> = runs.iter().map(|r| r.run.controller.name()).collect();
+    let names: Vec<&str> = runs.iter().map(|r| r.run.controller.as_str()).collect();
     b.push(Block::Heading(
         1,
         format!("shipland report: scenario `{}`", scenario.name),
@@ -579,8 +595,8 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
          runs from its onset to 2 s after its decay, or to the next gust's onset if that comes first. Touchdown error is the gear centre's distance from the target in \
          the deck plane; sink rate and relative speed are the gear's relative to the deck just before contact.",
     );
-    let by = |k: ControllerKind| runs.iter().find(|r| r.run.controller == k);
-    if let (Some(d), Some(s)) = (by(ControllerKind::SmcDob), by(ControllerKind::Smc)) {
+    let by = |name: &str| runs.iter().find(|r| r.run.controller == name);
+    if let (Some(d), Some(s)) = (by("smc-dob"), by("smc")) {
         let (dm, sm) = (
             d.summary.tracking.max_error_m,
             s.summary.tracking.max_error_m,
