@@ -37,4 +37,4 @@ pub mod ship;
 pub mod sim;
 pub mod vehicle;
 pub mod wind;
-pub mod world;
+pub use sim::world;

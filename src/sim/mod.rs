@@ -21,6 +21,8 @@ use crate::world::{BodyState, World};
 use glam::{DQuat, DVec3, EulerRot};
 use serde::Serialize;
 
+pub mod world;
+
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
