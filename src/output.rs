@@ -1,9 +1,8 @@
 //! Writers for `trajectory.csv` and `summary.json`. Every file is written to a temporary name in its folder and then
 //! renamed, so a reader never sees a half-written file.
 
-use crate::control::{DISTURBANCE_ESTIMATE_N, SLIDING_SURFACE_MPS};
 use crate::metrics::Summary;
-use crate::sim::{Sample, Telemetry};
+use crate::sim::{COLUMNS, Format, Sample, Source, Telemetry, column, column_names};
 use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -264,139 +263,74 @@ pub fn push_fixed6(out: &mut String, v: f64) {
     push_u64(out, a % 1_000_000, 6);
 }
 
-/// Column names of `trajectory.csv`, with units.
-pub const CSV_COLUMNS: &[&str] = &[
-    "t_s",
-    "pos_x_m",
-    "pos_y_m",
-    "pos_z_m",
-    "vel_x_mps",
-    "vel_y_mps",
-    "vel_z_mps",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-    "ref_x_m",
-    "ref_y_m",
-    "ref_z_m",
-    "ref_vx_mps",
-    "ref_vy_mps",
-    "ref_vz_mps",
-    "err_x_m",
-    "err_y_m",
-    "err_z_m",
-    "err_norm_m",
-    "wind_x_mps",
-    "wind_y_mps",
-    "wind_z_mps",
-    "dist_x_n",
-    "dist_y_n",
-    "dist_z_n",
-    "dist_hat_x_n",
-    "dist_hat_y_n",
-    "dist_hat_z_n",
-    "fcmd_x_n",
-    "fcmd_y_n",
-    "fcmd_z_n",
-    "fapp_x_n",
-    "fapp_y_n",
-    "fapp_z_n",
-    "saturated",
-    "s_x_mps",
-    "s_y_mps",
-    "s_z_mps",
-    "deck_x_m",
-    "deck_y_m",
-    "deck_z_m",
-    "deck_roll_deg",
-    "deck_pitch_deg",
-    "deck_heave_m",
-    "gear_above_deck_m",
-    "phase",
-    "touchdown_mode",
-    "gear_on_deck",
-];
-
-/// The samples as CSV text: a header of names with units, one row per sample. The controller's well-known telemetry
-/// channels ([`DISTURBANCE_ESTIMATE_N`], [`SLIDING_SURFACE_MPS`]) fill their columns of [`CSV_COLUMNS`] (zero where
-/// not declared); any other channel of `telemetry` is a column after the last, in declaration order.
+/// The samples as CSV text: a header of names with units, one row per sample; see [`trajectory_csv_with`].
 pub fn trajectory_csv(samples: &[Sample], telemetry: &Telemetry) -> String {
-    let dhat = telemetry.vec3(&DISTURBANCE_ESTIMATE_N);
-    let surface = telemetry.vec3(&SLIDING_SURFACE_MPS);
-    let extra: Vec<usize> = (0..telemetry.width())
-        .filter(|&k| {
-            let n = telemetry.names()[k].as_str();
-            !DISTURBANCE_ESTIMATE_N.contains(&n) && !SLIDING_SURFACE_MPS.contains(&n)
+    trajectory_csv_with(samples, &[telemetry])
+}
+
+/// The samples as CSV text with the telemetry `blocks` beside them (each with one row per sample: the controller's,
+/// and later a vehicle's): the fixed columns of [`COLUMNS`] first, the well-known channels in theirs (from the first
+/// block that declares them, zero where none does), then every other channel, block by block, in declared order.
+pub fn trajectory_csv_with(samples: &[Sample], blocks: &[&Telemetry]) -> String {
+    /// A resolved column: where its value is found for a row.
+    #[derive(Clone, Copy)]
+    enum Cell {
+        Fixed6(fn(&Sample) -> f64),
+        Integer(fn(&Sample) -> f64),
+        Channel(usize, usize),
+        Zero,
+    }
+    let cells: Vec<Cell> = COLUMNS
+        .iter()
+        .map(|c| match (c.source, c.format) {
+            (Source::Sample(get), Format::Fixed6) => Cell::Fixed6(get),
+            (Source::Sample(get), Format::Integer) => Cell::Integer(get),
+            (Source::Channel, _) => blocks
+                .iter()
+                .enumerate()
+                .find_map(|(b, t)| t.index(c.name).map(|k| Cell::Channel(b, k)))
+                .unwrap_or(Cell::Zero),
         })
         .collect();
-    let columns = CSV_COLUMNS.len() + extra.len();
-    let mut out = String::with_capacity(64 + samples.len() * columns * 12);
-    out.push_str(&CSV_COLUMNS.join(","));
-    for &k in &extra {
-        out.push(',');
-        out.push_str(&telemetry.names()[k]);
+    let extra: Vec<(usize, usize)> = blocks
+        .iter()
+        .enumerate()
+        .flat_map(|(b, t)| {
+            (0..t.width())
+                .filter(move |&k| {
+                    column(&t.names()[k]).is_none_or(|c| !matches!(c.source, Source::Channel))
+                })
+                .map(move |k| (b, k))
+        })
+        .collect();
+    let mut out = String::with_capacity(64 + samples.len() * (cells.len() + extra.len()) * 12);
+    let extra_names = extra.iter().map(|&(b, k)| blocks[b].names()[k].as_str());
+    for (i, name) in column_names()
+        .map(|n| n as &str)
+        .chain(extra_names)
+        .enumerate()
+    {
+        if i > 0 {
+            out.push(',');
+        }
+        out.push_str(name);
     }
     out.push('\n');
     for (row, s) in samples.iter().enumerate() {
-        let mut first = true;
-        let mut num = |out: &mut String, v: f64| {
-            if !first {
+        for (i, cell) in cells.iter().enumerate() {
+            if i > 0 {
                 out.push(',');
             }
-            first = false;
-            push_fixed6(out, v);
-        };
-        num(&mut out, s.t_s);
-        for v in [
-            s.position_m,
-            s.velocity_mps,
-            s.attitude_deg,
-            s.ref_position_m,
-            s.ref_velocity_mps,
-        ] {
-            for i in 0..3 {
-                num(&mut out, v[i]);
+            match *cell {
+                Cell::Fixed6(get) => push_fixed6(&mut out, get(s)),
+                Cell::Integer(get) => push_u64(&mut out, get(s) as u64, 1),
+                Cell::Channel(b, k) => push_fixed6(&mut out, blocks[b].value(row, k)),
+                Cell::Zero => push_fixed6(&mut out, 0.0),
             }
         }
-        for i in 0..3 {
-            num(&mut out, s.error_m[i]);
-        }
-        num(&mut out, s.error_m.length());
-        for v in [
-            s.wind_mps,
-            s.disturbance_n,
-            dhat.at(row),
-            s.force_cmd_n,
-            s.force_applied_n,
-        ] {
-            for i in 0..3 {
-                num(&mut out, v[i]);
-            }
-        }
-        out.push_str(if s.saturated { ",1" } else { ",0" });
-        for v in [surface.at(row), s.deck_target_m] {
-            for i in 0..3 {
-                out.push(',');
-                push_fixed6(&mut out, v[i]);
-            }
-        }
-        for v in [
-            s.deck_roll_deg,
-            s.deck_pitch_deg,
-            s.deck_heave_m,
-            s.gear_height_above_deck_m,
-        ] {
+        for &(b, k) in &extra {
             out.push(',');
-            push_fixed6(&mut out, v);
-        }
-        let _ = write!(
-            out,
-            ",{},{},{}",
-            s.phase, s.touchdown_mode as u8, s.gear_on_deck as u8
-        );
-        for &k in &extra {
-            out.push(',');
-            push_fixed6(&mut out, telemetry.value(row, k));
+            push_fixed6(&mut out, blocks[b].value(row, k));
         }
         out.push('\n');
     }
@@ -428,6 +362,67 @@ pub fn write_run(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The columns as they were before the table, in order: the header must not change.
+    const FORMER_COLUMNS: &[&str] = &[
+        "t_s",
+        "pos_x_m",
+        "pos_y_m",
+        "pos_z_m",
+        "vel_x_mps",
+        "vel_y_mps",
+        "vel_z_mps",
+        "roll_deg",
+        "pitch_deg",
+        "yaw_deg",
+        "ref_x_m",
+        "ref_y_m",
+        "ref_z_m",
+        "ref_vx_mps",
+        "ref_vy_mps",
+        "ref_vz_mps",
+        "err_x_m",
+        "err_y_m",
+        "err_z_m",
+        "err_norm_m",
+        "wind_x_mps",
+        "wind_y_mps",
+        "wind_z_mps",
+        "dist_x_n",
+        "dist_y_n",
+        "dist_z_n",
+        "dist_hat_x_n",
+        "dist_hat_y_n",
+        "dist_hat_z_n",
+        "fcmd_x_n",
+        "fcmd_y_n",
+        "fcmd_z_n",
+        "fapp_x_n",
+        "fapp_y_n",
+        "fapp_z_n",
+        "saturated",
+        "s_x_mps",
+        "s_y_mps",
+        "s_z_mps",
+        "deck_x_m",
+        "deck_y_m",
+        "deck_z_m",
+        "deck_roll_deg",
+        "deck_pitch_deg",
+        "deck_heave_m",
+        "gear_above_deck_m",
+        "phase",
+        "touchdown_mode",
+        "gear_on_deck",
+    ];
+
+    #[test]
+    fn the_column_table_keeps_the_header() {
+        assert_eq!(column_names().collect::<Vec<_>>(), FORMER_COLUMNS);
+        let header = trajectory_csv(&[], &Telemetry::default());
+        assert_eq!(header, format!("{}\n", FORMER_COLUMNS.join(",")));
+        assert!(COLUMNS.iter().all(|c| column(c.name).is_some()));
+    }
 
     #[test]
     fn fixed6_formats_like_the_standard_library() {

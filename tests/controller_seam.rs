@@ -7,7 +7,7 @@
 use glam::DVec3;
 use shipland::control::{ControlInput, ControlOutput, Controller};
 use shipland::metrics;
-use shipland::output::{self, CSV_COLUMNS};
+use shipland::output;
 use shipland::scenario::{ControllerKind, Scenario};
 use shipland::sim::{self, Outcome, Run, Sim, SimError};
 
@@ -109,13 +109,10 @@ fn a_users_pd_lands_the_paper_preset_and_logs_its_channels() {
     assert!(run.observer_gain().is_none() && summary.observer.is_none());
 
     let (header, rows) = parse(&output::trajectory_csv(&run.samples, &run.telemetry));
-    let n = CSV_COLUMNS.len();
+    let fixed: Vec<&str> = sim::column_names().collect();
+    let n = fixed.len();
     assert_eq!(header.len(), n + CHANNELS.len());
-    assert_eq!(
-        &header[..n],
-        CSV_COLUMNS,
-        "the fixed columns keep their places"
-    );
+    assert_eq!(&header[..n], fixed, "the fixed columns keep their places");
     assert_eq!(
         &header[n..],
         CHANNELS,

@@ -17,56 +17,18 @@ use crate::scenario::{ControllerKind, Scenario};
 use crate::ship::ShipMotion;
 use crate::vehicle::{PointForce, UavParams, VehicleModel};
 use crate::wind::{Wind, WindField};
-use crate::world::{BodyState, World};
-use glam::{DQuat, DVec3, EulerRot};
-use serde::Serialize;
+use glam::{DQuat, DVec3};
+use world::{BodyState, World};
 
+pub mod log;
+pub mod touchdown;
 pub mod world;
 
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// First contact by the gear on the flight deck, within the sink-rate limit, still on the deck at the end.
-    Landed,
-    /// Gear on the deck, but the relative sink rate at contact was over `touchdown.max_sink_rate_mps` (the gear's
-    /// limit load), though within `touchdown.crash_sink_rate_mps`. It stays a hard landing wherever the UAV ends up.
-    HardLanding,
-    /// First contact by the gear off the flight deck, or a landing within the limits that left the flight deck
-    /// (bounced or slid off) by the end of the run.
-    MissedDeck,
-    /// The fuselage touched the ship, any part of the UAV touched the sea, or the gear met the deck faster than
-    /// `touchdown.crash_sink_rate_mps` (its ultimate load: the gear fails).
-    Crashed,
-    /// A non-finite state, or a tracking error beyond `simulation.divergence_error_m`.
-    Diverged,
-    /// No contact by `simulation.end_time_s`.
-    Timeout,
-}
-
-impl Outcome {
-    /// The name used in summaries (`landed`, `hard_landing`, …).
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Landed => "landed",
-            Outcome::HardLanding => "hard_landing",
-            Outcome::MissedDeck => "missed_deck",
-            Outcome::Crashed => "crashed",
-            Outcome::Diverged => "diverged",
-            Outcome::Timeout => "timeout",
-        }
-    }
-
-    /// All outcomes, in order of report tables.
-    pub const ALL: [Outcome; 6] = [
-        Outcome::Landed,
-        Outcome::HardLanding,
-        Outcome::MissedDeck,
-        Outcome::Crashed,
-        Outcome::Diverged,
-        Outcome::Timeout,
-    ];
-}
+pub use log::{
+    COLUMNS, Column, Format, MAX_LOG_SAMPLES, Sample, Source, Telemetry, Vec3Channel, column,
+    column_names,
+};
+pub use touchdown::{AfterTouchdown, BOUNCE_MIN_S, Outcome, Touchdown};
 
 /// Flight mode of the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,180 +37,6 @@ pub enum Mode {
     Approach,
     /// After first contact: thrust cut, attitude loop off.
     Touchdown,
-}
-
-/// One logged instant. World frame unless said otherwise.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time.
-    pub t_s: f64,
-    /// UAV centre of mass.
-    pub position_m: DVec3,
-    /// UAV velocity.
-    pub velocity_mps: DVec3,
-    /// UAV roll, pitch, yaw (Z-Y-X Euler angles of `world_from_body`).
-    pub attitude_deg: DVec3,
-    /// Reference position p_d.
-    pub ref_position_m: DVec3,
-    /// Reference velocity v_d.
-    pub ref_velocity_mps: DVec3,
-    /// Tracking error e_p = p − p_d.
-    pub error_m: DVec3,
-    /// Air velocity at the UAV.
-    pub wind_mps: DVec3,
-    /// True aerodynamic disturbance force F_d (drag on the air-relative velocity).
-    pub disturbance_n: DVec3,
-    /// Commanded control force, before saturation.
-    pub force_cmd_n: DVec3,
-    /// Force the propulsion applies (after saturation and lag).
-    pub force_applied_n: DVec3,
-    /// Whether the command was clipped at the maximum force.
-    pub saturated: bool,
-    /// Deck target position.
-    pub deck_target_m: DVec3,
-    /// Deck roll, pitch (deg) and heave (m).
-    pub deck_roll_deg: f64,
-    /// Deck pitch.
-    pub deck_pitch_deg: f64,
-    /// Ship heave.
-    pub deck_heave_m: f64,
-    /// Height of the gear's lowest point above the deck plane at the target (along the deck normal).
-    pub gear_height_above_deck_m: f64,
-    /// Reference phase (0 glide, 1 decel, 2 descent).
-    pub phase: u8,
-    /// Whether the vehicle is in touchdown mode.
-    pub touchdown_mode: bool,
-    /// Whether the gear touches the deck.
-    pub gear_on_deck: bool,
-}
-
-/// The controller's telemetry over a run: the channels it declared and, for each logged [`Sample`], one row of their
-/// values (in a flat buffer reserved with the samples; row `i` belongs to sample `i`).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Telemetry {
-    names: Vec<String>,
-    values: Vec<f64>,
-}
-
-impl Telemetry {
-    /// An empty log of the channels `names`, reserved for `rows` samples.
-    pub fn new(names: Vec<String>, rows: usize) -> Telemetry {
-        let values = Vec::with_capacity(rows.saturating_mul(names.len()));
-        Telemetry { names, values }
-    }
-
-    /// The channel names, in row order.
-    pub fn names(&self) -> &[String] {
-        &self.names
-    }
-
-    /// Channels per row.
-    pub fn width(&self) -> usize {
-        self.names.len()
-    }
-
-    /// Rows logged.
-    pub fn rows(&self) -> usize {
-        self.values.len().checked_div(self.names.len()).unwrap_or(0)
-    }
-
-    /// The index of channel `name`, if declared.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| n == name)
-    }
-
-    /// Row `i` (empty past the end or without channels).
-    pub fn row(&self, i: usize) -> &[f64] {
-        let w = self.names.len();
-        self.values.get(i * w..(i + 1) * w).unwrap_or(&[])
-    }
-
-    /// Channel `channel` (an index from [`Telemetry::index`]) at row `i`.
-    pub fn value(&self, i: usize, channel: usize) -> f64 {
-        self.row(i).get(channel).copied().unwrap_or(0.0)
-    }
-
-    /// A vector of three channels (such as [`control::DISTURBANCE_ESTIMATE_N`]), zero where not declared.
-    pub fn vec3(&self, names: &[&str; 3]) -> Vec3Channel<'_> {
-        Vec3Channel {
-            telemetry: self,
-            index: names.map(|n| self.index(n)),
-        }
-    }
-
-    /// Appends one row (as long as [`Telemetry::width`]).
-    pub fn push(&mut self, row: &[f64]) {
-        debug_assert_eq!(row.len(), self.names.len());
-        self.values.extend_from_slice(row);
-    }
-}
-
-/// Three channels of a [`Telemetry`] read as one vector; see [`Telemetry::vec3`].
-#[derive(Debug, Clone, Copy)]
-pub struct Vec3Channel<'a> {
-    telemetry: &'a Telemetry,
-    index: [Option<usize>; 3],
-}
-
-impl Vec3Channel<'_> {
-    /// Whether the controller declared any of the three.
-    pub fn present(&self) -> bool {
-        self.index.iter().any(Option::is_some)
-    }
-
-    /// The vector at row `i` (components not declared are zero).
-    pub fn at(&self, i: usize) -> DVec3 {
-        let row = self.telemetry.row(i);
-        DVec3::from_array(
-            self.index
-                .map(|k| k.and_then(|k| row.get(k).copied()).unwrap_or(0.0)),
-        )
-    }
-}
-
-/// The first contact and what it looked like.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Touchdown {
-    /// Time of first contact.
-    pub time_s: f64,
-    /// Gear centre relative to the target along the deck (forward positive).
-    pub longitudinal_error_m: f64,
-    /// Gear centre relative to the target across the deck (port positive).
-    pub lateral_error_m: f64,
-    /// Horizontal distance in the deck plane from the target.
-    pub position_error_m: f64,
-    /// Sink rate relative to the deck along its normal, just before contact (positive down).
-    pub sink_rate_mps: f64,
-    /// Speed relative to the deck in the deck plane, just before contact.
-    pub relative_speed_mps: f64,
-    /// Roll relative to the deck.
-    pub relative_roll_deg: f64,
-    /// Pitch relative to the deck.
-    pub relative_pitch_deg: f64,
-    /// Whether rapier had reported a collision-start event between the UAV and the ship by the step of first contact:
-    /// an independent check of the contact found in the narrow phase's manifolds, which decides the touchdown.
-    pub contact_event: bool,
-    /// The deck's velocity at the contact point, as rapier's kinematic body moves it.
-    #[serde(skip)]
-    pub deck_velocity_rapier_mps: DVec3,
-    /// The same from the analytic ship motion.
-    #[serde(skip)]
-    pub deck_velocity_analytic_mps: DVec3,
-}
-
-/// What happened after first contact.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct AfterTouchdown {
-    /// Times the gear lost contact for at least [`BOUNCE_MIN_S`] and touched again.
-    pub bounces: u32,
-    /// Distance the gear centre moved across the deck between first contact and the end.
-    pub slide_m: f64,
-    /// Gear centre relative to the target at the end, along the deck.
-    pub final_longitudinal_m: f64,
-    /// Gear centre relative to the target at the end, across the deck.
-    pub final_lateral_m: f64,
-    /// Whether the gear is on the flight deck at the end.
-    pub on_deck_at_end: bool,
 }
 
 /// CCD is on once the UAV is within this many ship lengths of the deck target (the paper's 120 m ship: 60 m, which
@@ -262,13 +50,6 @@ pub const PARK_MARGIN_M: f64 = 30.0;
 /// CCD is on near the ship only above this speed relative to the deck: 10 mm a step at 500 Hz, a fifth of a gear
 /// foot's radius.
 pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
-
-/// The most samples a run logs (about 4 GB of [`Sample`]s). A run that would log more ends as `timeout` there, with
-/// its reason: lower `simulation.log_rate_hz` or `simulation.end_time_s`.
-pub const MAX_LOG_SAMPLES: usize = 10_000_000;
-
-/// A loss of contact shorter than this is contact chatter, not a bounce.
-pub const BOUNCE_MIN_S: f64 = 0.02;
 
 /// A finished run.
 #[derive(Debug, Clone)]
@@ -348,8 +129,8 @@ pub enum SimError {
 }
 
 /// Checks a controller's channel names: non-empty, of ASCII letters, digits and `_` (a CSV header needs no quoting),
-/// distinct, no more than [`MAX_TELEMETRY_CHANNELS`], and none a column of `trajectory.csv` other than the
-/// well-known ones ([`control::DISTURBANCE_ESTIMATE_N`], [`control::SLIDING_SURFACE_MPS`]).
+/// distinct, no more than [`MAX_TELEMETRY_CHANNELS`], and none a column of [`COLUMNS`] other than those of the
+/// well-known channels ([`control::DISTURBANCE_ESTIMATE_N`], [`control::SLIDING_SURFACE_MPS`]).
 fn check_channels(controller: &str, names: &[String]) -> Result<(), SimError> {
     let err = |reason: String| SimError::Channels {
         controller: controller.to_string(),
@@ -370,11 +151,7 @@ fn check_channels(controller: &str, names: &[String]) -> Result<(), SimError> {
         if names[..i].contains(n) {
             return Err(err(format!("telemetry channel `{n}` is declared twice")));
         }
-        let well_known = control::DISTURBANCE_ESTIMATE_N
-            .iter()
-            .chain(&control::SLIDING_SURFACE_MPS)
-            .any(|w| w == n);
-        if !well_known && crate::output::CSV_COLUMNS.contains(&n.as_str()) {
+        if column(n).is_some_and(|c| matches!(c.source, Source::Sample(_))) {
             return Err(err(format!(
                 "telemetry channel `{n}` has the name of a column of trajectory.csv"
             )));
@@ -787,130 +564,11 @@ impl Sim {
         }
     }
 
-    fn gear_on_flight_deck(&self, uav: &BodyState) -> bool {
-        let rel = self.deck_frame(self.time_s(), self.gear_centre(uav));
-        let p_ship = rel + self.ship.geometry.target_ship_m;
-        self.ship.geometry.over_flight_deck(p_ship) && rel.z.abs() < 0.5
-    }
-
     fn record_and_end(&mut self, now: BodyState, outcome: Outcome, reason: String) {
         if now.is_finite() {
             self.record(now);
         }
         self.end(outcome, Some(reason));
-    }
-
-    fn first_contact(
-        &mut self,
-        t: f64,
-        before: &BodyState,
-        now: &BodyState,
-        contacts: crate::world::ContactReport,
-    ) {
-        let st = self.ship.state(t);
-        let gear = self.gear_centre(now);
-        let contact_point = contacts.gear_contact_point_m.unwrap_or(gear);
-        let deck_v_rapier = self.world.ship_velocity_at_point(contact_point);
-        let p_ship = st.world_from_ship.inverse() * (contact_point - st.origin_m);
-        let deck_v_analytic = self.ship.point_jet(t, p_ship).v;
-        let normal = st.world_from_ship * DVec3::Z;
-        // the UAV's velocity just before the step that made contact, at the gear's contact point
-        let r = contact_point - before.position_m;
-        let v_gear = before.velocity_mps + before.angvel_radps.cross(r);
-        let v_rel = v_gear - deck_v_rapier;
-        let sink = -v_rel.dot(normal);
-        let tangential = v_rel - v_rel.dot(normal) * normal;
-        let rel = self.deck_frame(t, gear);
-        let q_rel = st.world_from_ship.inverse() * now.world_from_body;
-        let (_, pitch, roll) = q_rel.to_euler(EulerRot::ZYX);
-        self.touchdown = Some(Touchdown {
-            time_s: t,
-            longitudinal_error_m: rel.x,
-            lateral_error_m: rel.y,
-            position_error_m: (rel.x * rel.x + rel.y * rel.y).sqrt(),
-            sink_rate_mps: sink,
-            relative_speed_mps: tangential.length(),
-            relative_roll_deg: roll.to_degrees(),
-            relative_pitch_deg: pitch.to_degrees(),
-            contact_event: self.world.contact_event_seen(),
-            deck_velocity_rapier_mps: deck_v_rapier,
-            deck_velocity_analytic_mps: deck_v_analytic,
-        });
-        self.touchdown_gear_deck_m = rel;
-        let limits = &self.scenario.touchdown;
-        let (outcome, reason) = if sink > limits.crash_sink_rate_mps {
-            (
-                Outcome::Crashed,
-                Some(format!(
-                    "the gear met the ship at t = {t:.3} s sinking at {sink:.2} m/s relative to the deck, beyond \
-                     touchdown.crash_sink_rate_mps = {} m/s (the gear's ultimate load)",
-                    limits.crash_sink_rate_mps
-                )),
-            )
-        } else if !contacts.gear_on_deck {
-            (
-                Outcome::MissedDeck,
-                Some(format!(
-                    "first contact at t = {t:.3} s was off the flight deck (gear {:.2} m along and {:.2} m across \
-                     from the target)",
-                    rel.x, rel.y
-                )),
-            )
-        } else if sink > limits.max_sink_rate_mps {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s sinking at {sink:.2} m/s relative to it, beyond \
-                     touchdown.max_sink_rate_mps = {} m/s",
-                    limits.max_sink_rate_mps
-                )),
-            )
-        } else {
-            (Outcome::Landed, None)
-        };
-        self.outcome = Some(outcome);
-        self.reason = reason;
-        self.mode = Mode::Touchdown;
-        self.in_contact = true;
-        self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;
-        self.vehicle.touch_down();
-    }
-
-    fn record(&mut self, uav: BodyState) {
-        let t = self.time_s();
-        let r = self.reference.at(t);
-        let st = self.ship.state(t);
-        let (yaw, pitch, roll) = uav.world_from_body.to_euler(EulerRot::ZYX);
-        let normal = st.world_from_ship * DVec3::Z;
-        let gear_h = (self.gear_centre(&uav) - st.target.p).dot(normal);
-        let contacts = if self.mode == Mode::Touchdown {
-            self.in_contact
-        } else {
-            false
-        };
-        self.samples.push(Sample {
-            t_s: t,
-            position_m: uav.position_m,
-            velocity_mps: uav.velocity_mps,
-            attitude_deg: DVec3::new(roll.to_degrees(), pitch.to_degrees(), yaw.to_degrees()),
-            ref_position_m: r.jet.p,
-            ref_velocity_mps: r.jet.v,
-            error_m: uav.position_m - r.jet.p,
-            wind_mps: self.last_wind_mps,
-            disturbance_n: self.last_drag_n,
-            force_cmd_n: self.last_control.force_cmd_n,
-            force_applied_n: self.vehicle.propulsion_n(),
-            saturated: self.vehicle.saturated(),
-            deck_target_m: st.target.p,
-            deck_roll_deg: st.roll_rad.to_degrees(),
-            deck_pitch_deg: st.pitch_rad.to_degrees(),
-            deck_heave_m: st.heave_m,
-            gear_height_above_deck_m: gear_h,
-            phase: r.phase.index(),
-            touchdown_mode: self.mode == Mode::Touchdown,
-            gear_on_deck: contacts,
-        });
-        self.telemetry.push(&self.last_telemetry);
     }
 
     /// Runs to the end and returns the finished run.

@@ -1,0 +1,187 @@
+//! Touchdown judging: the first contact and what it looked like ([`Touchdown`]), the outcome it decides against the
+//! `[touchdown]` limits (landed, hard landing, missed deck, crashed), the bounces counted after it, and what the end
+//! of the run found ([`AfterTouchdown`]). The loop ([`super::Sim`]) calls in here; the contacts come from rapier's
+//! narrow phase through [`super::world::World::contacts`].
+
+use super::world::{BodyState, ContactReport};
+use super::{Mode, Sim};
+use glam::DVec3;
+use glam::EulerRot;
+use serde::Serialize;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// First contact by the gear on the flight deck, within the sink-rate limit, still on the deck at the end.
+    Landed,
+    /// Gear on the deck, but the relative sink rate at contact was over `touchdown.max_sink_rate_mps` (the gear's
+    /// limit load), though within `touchdown.crash_sink_rate_mps`. It stays a hard landing wherever the UAV ends up.
+    HardLanding,
+    /// First contact by the gear off the flight deck, or a landing within the limits that left the flight deck
+    /// (bounced or slid off) by the end of the run.
+    MissedDeck,
+    /// The fuselage touched the ship, any part of the UAV touched the sea, or the gear met the deck faster than
+    /// `touchdown.crash_sink_rate_mps` (its ultimate load: the gear fails).
+    Crashed,
+    /// A non-finite state, or a tracking error beyond `simulation.divergence_error_m`.
+    Diverged,
+    /// No contact by `simulation.end_time_s`.
+    Timeout,
+}
+
+impl Outcome {
+    /// The name used in summaries (`landed`, `hard_landing`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Landed => "landed",
+            Outcome::HardLanding => "hard_landing",
+            Outcome::MissedDeck => "missed_deck",
+            Outcome::Crashed => "crashed",
+            Outcome::Diverged => "diverged",
+            Outcome::Timeout => "timeout",
+        }
+    }
+
+    /// All outcomes, in order of report tables.
+    pub const ALL: [Outcome; 6] = [
+        Outcome::Landed,
+        Outcome::HardLanding,
+        Outcome::MissedDeck,
+        Outcome::Crashed,
+        Outcome::Diverged,
+        Outcome::Timeout,
+    ];
+}
+
+/// The first contact and what it looked like.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Touchdown {
+    /// Time of first contact.
+    pub time_s: f64,
+    /// Gear centre relative to the target along the deck (forward positive).
+    pub longitudinal_error_m: f64,
+    /// Gear centre relative to the target across the deck (port positive).
+    pub lateral_error_m: f64,
+    /// Horizontal distance in the deck plane from the target.
+    pub position_error_m: f64,
+    /// Sink rate relative to the deck along its normal, just before contact (positive down).
+    pub sink_rate_mps: f64,
+    /// Speed relative to the deck in the deck plane, just before contact.
+    pub relative_speed_mps: f64,
+    /// Roll relative to the deck.
+    pub relative_roll_deg: f64,
+    /// Pitch relative to the deck.
+    pub relative_pitch_deg: f64,
+    /// Whether rapier had reported a collision-start event between the UAV and the ship by the step of first contact:
+    /// an independent check of the contact found in the narrow phase's manifolds, which decides the touchdown.
+    pub contact_event: bool,
+    /// The deck's velocity at the contact point, as rapier's kinematic body moves it.
+    #[serde(skip)]
+    pub deck_velocity_rapier_mps: DVec3,
+    /// The same from the analytic ship motion.
+    #[serde(skip)]
+    pub deck_velocity_analytic_mps: DVec3,
+}
+
+/// What happened after first contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct AfterTouchdown {
+    /// Times the gear lost contact for at least [`BOUNCE_MIN_S`] and touched again.
+    pub bounces: u32,
+    /// Distance the gear centre moved across the deck between first contact and the end.
+    pub slide_m: f64,
+    /// Gear centre relative to the target at the end, along the deck.
+    pub final_longitudinal_m: f64,
+    /// Gear centre relative to the target at the end, across the deck.
+    pub final_lateral_m: f64,
+    /// Whether the gear is on the flight deck at the end.
+    pub on_deck_at_end: bool,
+}
+
+/// A loss of contact shorter than this is contact chatter, not a bounce.
+pub const BOUNCE_MIN_S: f64 = 0.02;
+
+impl Sim {
+    pub(super) fn first_contact(
+        &mut self,
+        t: f64,
+        before: &BodyState,
+        now: &BodyState,
+        contacts: ContactReport,
+    ) {
+        let st = self.ship.state(t);
+        let gear = self.gear_centre(now);
+        let contact_point = contacts.gear_contact_point_m.unwrap_or(gear);
+        let deck_v_rapier = self.world.ship_velocity_at_point(contact_point);
+        let p_ship = st.world_from_ship.inverse() * (contact_point - st.origin_m);
+        let deck_v_analytic = self.ship.point_jet(t, p_ship).v;
+        let normal = st.world_from_ship * DVec3::Z;
+        // the UAV's velocity just before the step that made contact, at the gear's contact point
+        let r = contact_point - before.position_m;
+        let v_gear = before.velocity_mps + before.angvel_radps.cross(r);
+        let v_rel = v_gear - deck_v_rapier;
+        let sink = -v_rel.dot(normal);
+        let tangential = v_rel - v_rel.dot(normal) * normal;
+        let rel = self.deck_frame(t, gear);
+        let q_rel = st.world_from_ship.inverse() * now.world_from_body;
+        let (_, pitch, roll) = q_rel.to_euler(EulerRot::ZYX);
+        self.touchdown = Some(Touchdown {
+            time_s: t,
+            longitudinal_error_m: rel.x,
+            lateral_error_m: rel.y,
+            position_error_m: (rel.x * rel.x + rel.y * rel.y).sqrt(),
+            sink_rate_mps: sink,
+            relative_speed_mps: tangential.length(),
+            relative_roll_deg: roll.to_degrees(),
+            relative_pitch_deg: pitch.to_degrees(),
+            contact_event: self.world.contact_event_seen(),
+            deck_velocity_rapier_mps: deck_v_rapier,
+            deck_velocity_analytic_mps: deck_v_analytic,
+        });
+        self.touchdown_gear_deck_m = rel;
+        let limits = &self.scenario.touchdown;
+        let (outcome, reason) = if sink > limits.crash_sink_rate_mps {
+            (
+                Outcome::Crashed,
+                Some(format!(
+                    "the gear met the ship at t = {t:.3} s sinking at {sink:.2} m/s relative to the deck, beyond \
+                     touchdown.crash_sink_rate_mps = {} m/s (the gear's ultimate load)",
+                    limits.crash_sink_rate_mps
+                )),
+            )
+        } else if !contacts.gear_on_deck {
+            (
+                Outcome::MissedDeck,
+                Some(format!(
+                    "first contact at t = {t:.3} s was off the flight deck (gear {:.2} m along and {:.2} m across \
+                     from the target)",
+                    rel.x, rel.y
+                )),
+            )
+        } else if sink > limits.max_sink_rate_mps {
+            (
+                Outcome::HardLanding,
+                Some(format!(
+                    "the gear met the deck at t = {t:.3} s sinking at {sink:.2} m/s relative to it, beyond \
+                     touchdown.max_sink_rate_mps = {} m/s",
+                    limits.max_sink_rate_mps
+                )),
+            )
+        } else {
+            (Outcome::Landed, None)
+        };
+        self.outcome = Some(outcome);
+        self.reason = reason;
+        self.mode = Mode::Touchdown;
+        self.in_contact = true;
+        self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;
+        self.vehicle.touch_down();
+    }
+
+    pub(super) fn gear_on_flight_deck(&self, uav: &BodyState) -> bool {
+        let rel = self.deck_frame(self.time_s(), self.gear_centre(uav));
+        let p_ship = rel + self.ship.geometry.target_ship_m;
+        self.ship.geometry.over_flight_deck(p_ship) && rel.z.abs() < 0.5
+    }
+}
