@@ -3,11 +3,14 @@
 //! Simulates, controls and shows the autonomous landing of a UAV on the moving deck of a ship in severe,
 //! time-varying wind gusts.
 //!
-//! Data flows one way: a [`scenario::Scenario`] (TOML, validated) builds a [`sim::Sim`], whose fixed-step loop moves
-//! the kinematic ship ([`ship`]) in a rapier world ([`world`]), turns the wind ([`wind`]) into drag on the UAV
-//! ([`vehicle`]), asks a controller ([`control`]) for a force to track the reference ([`reference`]), and detects the
-//! touchdown from rapier's contacts. The finished [`sim::Run`] is summarised by [`metrics`] and written by
-//! [`output`]. Nothing in this core knows of rendering.
+//! Data flows one way: a [`scenario::Scenario`] (TOML, validated) builds a [`sim::Sim`], whose fixed-step loop
+//! ([`sim`]) moves the kinematic ship ([`ship`]) in a rapier world ([`sim::world`], also [`world`]), turns the wind
+//! ([`wind`]) into drag on the UAV ([`vehicle`]), asks a controller ([`control`]: a built-in named by
+//! [`scenario::ControllerKind`], or any [`control::Controller`] given to [`sim::Sim::with_controller`]) for a force to
+//! track the reference ([`reference`]), judges the touchdown from rapier's contacts ([`sim::touchdown`]) and logs
+//! samples and the controller's telemetry channels ([`sim::log`], whose column table `trajectory.csv` is written
+//! from). The finished [`sim::Run`] is summarised by [`metrics`] and written by [`output`]. Nothing in this core
+//! knows of rendering.
 //!
 //! ```
 //! let scenario = shipland::scenario::Scenario::paper();
