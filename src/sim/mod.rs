@@ -6,6 +6,10 @@
 //! ship's next kinematic pose is set, and rapier steps. Every `physics_rate / control_rate` steps the controller runs
 //! and its command goes to the vehicle (zero-order hold). Every `physics_rate / log_rate` steps a [`Sample`] is
 //! recorded into a buffer reserved before the loop: no I/O in the loop.
+//!
+//! The controller is any [`Controller`]: [`Sim::new`] builds the built-in one a [`ControllerKind`] names,
+//! [`Sim::with_controller`] flies one the caller made. What the controller logs goes into its declared telemetry
+//! channels, kept as [`Telemetry`] beside the samples (one row per sample).
 
 use crate::control::{self, ControlInput, ControlOutput, Controller};
 use crate::reference::{RefState, Reference};
@@ -13,62 +17,18 @@ use crate::scenario::{ControllerKind, Scenario, VehicleKind};
 use crate::ship::ShipMotion;
 use crate::vehicle::{AirData, DeckUnder, Multirotor, PointForce, UavParams, VehicleModel};
 use crate::wind::{Wind, WindField};
-use crate::world::{BodyState, GearStroke, World};
 use glam::{DQuat, DVec2, DVec3, EulerRot};
-use serde::Serialize;
+use world::{BodyState, GearStroke, World};
 
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// First contact by the gear on the flight deck, within the sink-rate limit, still on the deck at the end.
-    Landed,
-    /// Gear on the deck, but outside the touchdown envelope: the relative sink rate at contact over
-    /// `touchdown.max_sink_rate_mps` (the gear's limit load, though within `touchdown.crash_sink_rate_mps`), the roll
-    /// or pitch relative to the deck or the drift speed at contact beyond their limits, or a slide path after it
-    /// beyond `touchdown.max_slide_path_m`. It stays a hard landing wherever the UAV ends up; the reason names the
-    /// limit.
-    HardLanding,
-    /// After first contact, a part of the UAV other than its gear touched the deck, or its roll or pitch relative to
-    /// the deck passed `touchdown.tip_over_deg` (by default the gear's static rollover angle).
-    TippedOver,
-    /// First contact by the gear off the flight deck, or a landing within the limits that left the flight deck
-    /// (bounced or slid off) by the end of the run.
-    MissedDeck,
-    /// The fuselage touched the ship, any part of the UAV touched the sea, or the gear met the deck faster than
-    /// `touchdown.crash_sink_rate_mps` (its ultimate load: the gear fails).
-    Crashed,
-    /// A non-finite state, or a tracking error beyond `simulation.divergence_error_m`.
-    Diverged,
-    /// No contact by `simulation.end_time_s`.
-    Timeout,
-}
+pub mod log;
+pub mod touchdown;
+pub mod world;
 
-impl Outcome {
-    /// The name used in summaries (`landed`, `hard_landing`, …).
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Landed => "landed",
-            Outcome::HardLanding => "hard_landing",
-            Outcome::TippedOver => "tipped_over",
-            Outcome::MissedDeck => "missed_deck",
-            Outcome::Crashed => "crashed",
-            Outcome::Diverged => "diverged",
-            Outcome::Timeout => "timeout",
-        }
-    }
-
-    /// All outcomes, in order of report tables.
-    pub const ALL: [Outcome; 7] = [
-        Outcome::Landed,
-        Outcome::HardLanding,
-        Outcome::TippedOver,
-        Outcome::MissedDeck,
-        Outcome::Crashed,
-        Outcome::Diverged,
-        Outcome::Timeout,
-    ];
-}
+pub use log::{
+    COLUMNS, Column, Format, MAX_LOG_SAMPLES, Sample, Source, Telemetry, Vec3Channel, column,
+    column_names,
+};
+pub use touchdown::{AfterTouchdown, BOUNCE_MIN_S, Outcome, Touchdown};
 
 /// Flight mode of the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,113 +37,6 @@ pub enum Mode {
     Approach,
     /// After first contact: thrust cut, attitude loop off.
     Touchdown,
-}
-
-/// One logged instant. World frame unless said otherwise.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time.
-    pub t_s: f64,
-    /// UAV centre of mass.
-    pub position_m: DVec3,
-    /// UAV velocity.
-    pub velocity_mps: DVec3,
-    /// UAV roll, pitch, yaw (Z-Y-X Euler angles of `world_from_body`).
-    pub attitude_deg: DVec3,
-    /// Reference position p_d.
-    pub ref_position_m: DVec3,
-    /// Reference velocity v_d.
-    pub ref_velocity_mps: DVec3,
-    /// Tracking error e_p = p − p_d.
-    pub error_m: DVec3,
-    /// Air velocity at the UAV.
-    pub wind_mps: DVec3,
-    /// True aerodynamic disturbance force F_d (drag on the air-relative velocity).
-    pub disturbance_n: DVec3,
-    /// The observer's estimate F̂_d (zero without an observer).
-    pub disturbance_estimate_n: DVec3,
-    /// Commanded control force, before saturation.
-    pub force_cmd_n: DVec3,
-    /// Force the propulsion applies (after saturation and lag).
-    pub force_applied_n: DVec3,
-    /// Whether the command was clipped at the maximum force.
-    pub saturated: bool,
-    /// Sliding surface s = e_v + K_p e_p.
-    pub sliding_surface_mps: DVec3,
-    /// Deck target position.
-    pub deck_target_m: DVec3,
-    /// Deck roll, pitch (deg) and heave (m).
-    pub deck_roll_deg: f64,
-    /// Deck pitch.
-    pub deck_pitch_deg: f64,
-    /// Ship heave.
-    pub deck_heave_m: f64,
-    /// Height of the gear's lowest point above the deck plane at the target (along the deck normal).
-    pub gear_height_above_deck_m: f64,
-    /// Reference phase (0 glide, 1 decel, 2 descent).
-    pub phase: u8,
-    /// Whether the vehicle is in touchdown mode.
-    pub touchdown_mode: bool,
-    /// Whether the gear touches the deck.
-    pub gear_on_deck: bool,
-    /// The propulsion's thrust: the rotors' collective along the body axis (the point force's norm).
-    pub thrust_n: f64,
-    /// Angle of the body's z axis from the vertical.
-    pub tilt_deg: f64,
-    /// Sum of the normal forces on the gear's feet over the last step.
-    pub gear_load_n: f64,
-}
-
-/// The first contact and what it looked like.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Touchdown {
-    /// Time of first contact.
-    pub time_s: f64,
-    /// Gear centre relative to the target along the deck (forward positive).
-    pub longitudinal_error_m: f64,
-    /// Gear centre relative to the target across the deck (port positive).
-    pub lateral_error_m: f64,
-    /// Horizontal distance in the deck plane from the target.
-    pub position_error_m: f64,
-    /// Sink rate relative to the deck along its normal, just before contact (positive down).
-    pub sink_rate_mps: f64,
-    /// Speed relative to the deck in the deck plane, just before contact.
-    pub relative_speed_mps: f64,
-    /// Roll relative to the deck.
-    pub relative_roll_deg: f64,
-    /// Pitch relative to the deck.
-    pub relative_pitch_deg: f64,
-    /// Whether rapier had reported a collision-start event between the UAV and the ship by the step of first contact:
-    /// an independent check of the contact found in the narrow phase's manifolds, which decides the touchdown.
-    pub contact_event: bool,
-    /// The deck's velocity at the contact point, as rapier's kinematic body moves it.
-    #[serde(skip)]
-    pub deck_velocity_rapier_mps: DVec3,
-    /// The same from the analytic ship motion.
-    #[serde(skip)]
-    pub deck_velocity_analytic_mps: DVec3,
-}
-
-/// What happened after first contact.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct AfterTouchdown {
-    /// Times the gear lost contact for at least [`BOUNCE_MIN_S`] and touched again.
-    pub bounces: u32,
-    /// Distance the gear centre moved across the deck between first contact and the end.
-    pub slide_m: f64,
-    /// Gear centre relative to the target at the end, along the deck.
-    pub final_longitudinal_m: f64,
-    /// Gear centre relative to the target at the end, across the deck.
-    pub final_lateral_m: f64,
-    /// Whether the gear is on the flight deck at the end.
-    pub on_deck_at_end: bool,
-    /// Total distance the gear centre travelled on the deck after first contact (the path, not the net
-    /// displacement), in the deck plane.
-    pub slide_path_m: f64,
-    /// Largest gear load (sum of the feet's normal forces) from first contact to the end.
-    pub peak_gear_load_n: f64,
-    /// Whether the deck lock latched.
-    pub deck_locked: bool,
 }
 
 /// CCD is on once the UAV is within this many ship lengths of the deck target (the paper's 120 m ship: 60 m, which
@@ -198,10 +51,6 @@ pub const PARK_MARGIN_M: f64 = 30.0;
 /// foot's radius.
 pub const CCD_MIN_RELATIVE_SPEED_MPS: f64 = 5.0;
 
-/// The most samples a run logs (about 4 GB of [`Sample`]s). A run that would log more ends as `timeout` there, with
-/// its reason: lower `simulation.log_rate_hz` or `simulation.end_time_s`.
-pub const MAX_LOG_SAMPLES: usize = 10_000_000;
-
 /// A stroking gear's leg joints join the world when the UAV comes this close to the deck target (about three
 /// seconds before touchdown on the presets' approach; until then each leg rests on its extension stop, as an
 /// unloaded leg does in flight).
@@ -211,18 +60,21 @@ pub const GEAR_DEPLOY_M: f64 = 15.0;
 /// under 0.1° after three).
 pub const TRIM_PASSES: usize = 4;
 
-/// A loss of contact shorter than this is contact chatter, not a bounce.
-pub const BOUNCE_MIN_S: f64 = 0.02;
-
 /// A finished run.
 #[derive(Debug, Clone)]
 pub struct Run {
     /// The scenario's name.
     pub scenario_name: String,
-    /// The controller that flew it.
-    pub controller: ControllerKind,
+    /// The name of the controller that flew it ([`Controller::name`]).
+    pub controller: String,
     /// Logged samples.
     pub samples: Vec<Sample>,
+    /// The controller's telemetry, one row per sample.
+    pub telemetry: Telemetry,
+    /// The vehicle's telemetry (a multirotor's desired attitude and rotor speeds), one row per sample.
+    pub vehicle_telemetry: Telemetry,
+    /// The controller's scalar parameters ([`Controller::parameters`]).
+    pub parameters: Vec<(String, f64)>,
     /// First contact, if any.
     pub touchdown: Option<Touchdown>,
     /// After first contact, if any.
@@ -237,13 +89,45 @@ pub struct Run {
     pub steps: u64,
     /// The gusts: name, start, end of decay, peak vector.
     pub gusts: Vec<crate::wind::OneMinusCosineGust>,
-    /// The observer's bandwidth, if any.
-    pub observer_gain: Option<f64>,
     /// Nominal touchdown time.
     pub nominal_touchdown_s: f64,
     /// End of the glide slope.
     pub glide_end_s: f64,
 }
+
+impl Run {
+    /// The controller's parameter `name`, if it reported one.
+    /// The telemetry blocks of trajectory.csv: the controller's, then the vehicle's.
+    pub fn telemetry_blocks(&self) -> [&Telemetry; 2] {
+        [&self.telemetry, &self.vehicle_telemetry]
+    }
+
+    /// A scalar parameter the controller reported, by name.
+    pub fn parameter(&self, name: &str) -> Option<f64> {
+        self.parameters
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|&(_, v)| v)
+    }
+
+    /// The observer's bandwidth, if the controller has one ([`control::OBSERVER_GAIN_PER_S`]).
+    pub fn observer_gain(&self) -> Option<f64> {
+        self.parameter(control::OBSERVER_GAIN_PER_S)
+    }
+
+    /// The controller's disturbance estimate F̂_d per sample (zero where it declared none).
+    pub fn disturbance_estimate_n(&self) -> Vec3Channel<'_> {
+        self.telemetry.vec3(&control::DISTURBANCE_ESTIMATE_N)
+    }
+
+    /// The controller's sliding surface s per sample (zero where it declared none).
+    pub fn sliding_surface_mps(&self) -> Vec3Channel<'_> {
+        self.telemetry.vec3(&control::SLIDING_SURFACE_MPS)
+    }
+}
+
+/// The most telemetry channels a controller may declare.
+pub const MAX_TELEMETRY_CHANNELS: usize = 256;
 
 /// Why a simulation could not be set up.
 #[derive(Debug, thiserror::Error)]
@@ -251,12 +135,51 @@ pub enum SimError {
     /// The scenario failed validation.
     #[error("invalid scenario: {0}")]
     Invalid(String),
+    /// The controller declared telemetry channels that cannot be logged.
+    #[error("controller `{controller}`: {reason}")]
+    Channels {
+        /// The controller's name.
+        controller: String,
+        /// What is wrong with its channels.
+        reason: String,
+    },
+}
+
+/// Checks a controller's channel names: non-empty, of ASCII letters, digits and `_` (a CSV header needs no quoting),
+/// distinct, no more than [`MAX_TELEMETRY_CHANNELS`], and none a column of [`COLUMNS`] other than those of the
+/// well-known channels ([`control::DISTURBANCE_ESTIMATE_N`], [`control::SLIDING_SURFACE_MPS`]).
+fn check_channels(controller: &str, names: &[String]) -> Result<(), SimError> {
+    let err = |reason: String| SimError::Channels {
+        controller: controller.to_string(),
+        reason,
+    };
+    if names.len() > MAX_TELEMETRY_CHANNELS {
+        return Err(err(format!(
+            "{} telemetry channels, more than the {MAX_TELEMETRY_CHANNELS} allowed",
+            names.len()
+        )));
+    }
+    for (i, n) in names.iter().enumerate() {
+        if n.is_empty() || !n.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+            return Err(err(format!(
+                "telemetry channel {n:?} is not a name of ASCII letters, digits and `_`"
+            )));
+        }
+        if names[..i].contains(n) {
+            return Err(err(format!("telemetry channel `{n}` is declared twice")));
+        }
+        if column(n).is_some_and(|c| matches!(c.source, Source::Sample(_))) {
+            return Err(err(format!(
+                "telemetry channel `{n}` has the name of a column of trajectory.csv"
+            )));
+        }
+    }
+    Ok(())
 }
 
 /// One landing, stepped in fixed time steps.
 pub struct Sim {
     scenario: Scenario,
-    kind: ControllerKind,
     params: UavParams,
     ship: ShipMotion,
     reference: Reference,
@@ -270,6 +193,9 @@ pub struct Sim {
     step: u64,
     mode: Mode,
     last_control: ControlOutput,
+    last_telemetry: Vec<f64>,
+    vehicle_row: Vec<f64>,
+    vehicle_telemetry: Telemetry,
     applied_sum_n: DVec3,
     applied_count: u32,
     last_ref: RefState,
@@ -277,6 +203,7 @@ pub struct Sim {
     last_drag_n: DVec3,
     stop_at_s: f64,
     samples: Vec<Sample>,
+    telemetry: Telemetry,
     touchdown: Option<Touchdown>,
     touchdown_gear_deck_m: DVec3,
     outcome: Option<Outcome>,
@@ -293,16 +220,39 @@ pub struct Sim {
 }
 
 impl Sim {
-    /// Sets up a landing of `scenario` flown by `kind`.
+    /// Sets up a landing of `scenario` flown by the built-in controller `kind` ([`control::build`] with the
+    /// scenario's `controller` section, its nominal mass, gravity and control period).
     pub fn new(scenario: &Scenario, kind: ControllerKind) -> Result<Sim, SimError> {
-        scenario.validate().map_err(|e| {
-            SimError::Invalid(
-                e.iter()
-                    .map(|x| x.to_string())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            )
-        })?;
+        validate(scenario)?;
+        let controller_mass_kg = scenario
+            .controller
+            .nominal_mass_kg
+            .unwrap_or(UavParams::from_config(&scenario.uav).mass_kg);
+        let controller = control::build(
+            kind,
+            &scenario.controller,
+            controller_mass_kg,
+            scenario.simulation.gravity_mps2,
+            scenario.control_period_s(),
+        );
+        Sim::set_up(scenario, controller)
+    }
+
+    /// Sets up a landing of `scenario` flown by `controller`, which may be any law, the crate's or the caller's. It
+    /// is trimmed and updated at `simulation.control_rate_hz`; its telemetry channels are logged.
+    pub fn with_controller(
+        scenario: &Scenario,
+        controller: Box<dyn Controller>,
+    ) -> Result<Sim, SimError> {
+        validate(scenario)?;
+        Sim::set_up(scenario, controller)
+    }
+
+    /// The set-up of a validated scenario.
+    fn set_up(scenario: &Scenario, mut controller: Box<dyn Controller>) -> Result<Sim, SimError> {
+        let channels = controller.channels();
+        check_channels(controller.name(), &channels)?;
+        let mut last_telemetry = vec![0.0; channels.len()];
         let s = scenario.clone();
         let params = UavParams::from_config(&s.uav);
         let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
@@ -310,17 +260,8 @@ impl Sim {
         let wind = WindField::for_scenario(&s, &ship);
         let dt_s = 1.0 / s.simulation.physics_rate_hz;
         let steps_per_control = s.steps_per_control() as u64;
-        let control_dt = dt_s * steps_per_control as f64;
         let steps_per_log =
             ((s.simulation.physics_rate_hz / s.simulation.log_rate_hz).round() as u64).max(1);
-        let controller_mass_kg = s.controller.nominal_mass_kg.unwrap_or(params.mass_kg);
-        let mut controller = control::make(
-            kind,
-            &s.controller,
-            controller_mass_kg,
-            s.simulation.gravity_mps2,
-            control_dt,
-        );
         let r0 = reference.at(0.0);
         let desired_attitude = DQuat::from_rotation_z(ship.heading_rad());
         let uav0 = BodyState {
@@ -371,14 +312,18 @@ impl Sim {
         }
         let drag0_n = vehicle.aero_force_n(&uav0, &air0);
         controller.trim(drag0_n);
-        let first = controller.update(&ControlInput {
-            t_s: 0.0,
-            position_m: uav0.position_m,
-            velocity_mps: uav0.velocity_mps,
-            reference: r0.jet,
-            applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
-        });
+        let first = controller.update(
+            &ControlInput {
+                t_s: 0.0,
+                position_m: uav0.position_m,
+                velocity_mps: uav0.velocity_mps,
+                reference: r0.jet,
+                applied_force_n: weight0_n - drag0_n + params.mass_kg * r0.jet.a,
+            },
+            &mut last_telemetry,
+        );
         uav0.world_from_body = vehicle.trim(first.force_cmd_n);
+        let vehicle_channels = vehicle.channels();
         let st0 = ship.state(0.0);
         let gear = (s.uav.gear_stroke_m > 0.0).then_some(GearStroke {
             stroke_m: s.uav.gear_stroke_m,
@@ -412,7 +357,6 @@ impl Sim {
             ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
         let stop_at_s = s.simulation.end_time_s;
         let mut sim = Sim {
-            kind,
             params,
             ship,
             reference,
@@ -426,6 +370,7 @@ impl Sim {
             step: 0,
             mode: Mode::Approach,
             last_control: first,
+            last_telemetry,
             applied_sum_n: DVec3::ZERO,
             applied_count: 0,
             last_ref: r0,
@@ -433,6 +378,9 @@ impl Sim {
             last_drag_n: DVec3::ZERO,
             stop_at_s,
             samples: Vec::with_capacity(capacity),
+            telemetry: Telemetry::new(channels, capacity),
+            vehicle_row: vec![0.0; vehicle_channels.len()],
+            vehicle_telemetry: Telemetry::new(vehicle_channels, capacity),
             touchdown: None,
             touchdown_gear_deck_m: DVec3::ZERO,
             outcome: None,
@@ -551,13 +499,16 @@ impl Sim {
             }
             match self.mode {
                 Mode::Approach => {
-                    self.last_control = self.controller.update(&ControlInput {
-                        t_s: t,
-                        position_m: uav.position_m,
-                        velocity_mps: uav.velocity_mps,
-                        reference: self.last_ref.jet,
-                        applied_force_n: applied_mean,
-                    });
+                    self.last_control = self.controller.update(
+                        &ControlInput {
+                            t_s: t,
+                            position_m: uav.position_m,
+                            velocity_mps: uav.velocity_mps,
+                            reference: self.last_ref.jet,
+                            applied_force_n: applied_mean,
+                        },
+                        &mut self.last_telemetry,
+                    );
                     self.vehicle.command(self.last_control.force_cmd_n);
                 }
                 Mode::Touchdown => {
@@ -785,12 +736,6 @@ impl Sim {
         }
     }
 
-    fn gear_on_flight_deck(&self, uav: &BodyState) -> bool {
-        let rel = self.deck_frame(self.time_s(), self.gear_centre(uav));
-        let p_ship = rel + self.ship.geometry.target_ship_m;
-        self.ship.geometry.over_flight_deck(p_ship) && rel.z.abs() < 0.5
-    }
-
     /// Roll and pitch of the UAV relative to the deck (Z-Y-X angles of `ship_from_body`).
     fn relative_roll_pitch(&self, t: f64, uav: &BodyState) -> (f64, f64) {
         let st = self.ship.state(t);
@@ -804,169 +749,6 @@ impl Sim {
             self.record(now);
         }
         self.end(outcome, Some(reason));
-    }
-
-    fn first_contact(
-        &mut self,
-        t: f64,
-        before: &BodyState,
-        now: &BodyState,
-        contacts: crate::world::ContactReport,
-    ) {
-        let st = self.ship.state(t);
-        let gear = self.gear_centre(now);
-        let contact_point = contacts.gear_contact_point_m.unwrap_or(gear);
-        let deck_v_rapier = self.world.ship_velocity_at_point(contact_point);
-        let p_ship = st.world_from_ship.inverse() * (contact_point - st.origin_m);
-        let deck_v_analytic = self.ship.point_jet(t, p_ship).v;
-        let normal = st.world_from_ship * DVec3::Z;
-        // the UAV's velocity just before the step that made contact, at the gear's contact point
-        let r = contact_point - before.position_m;
-        let v_gear = before.velocity_mps + before.angvel_radps.cross(r);
-        let v_rel = v_gear - deck_v_rapier;
-        let sink = -v_rel.dot(normal);
-        let tangential = v_rel - v_rel.dot(normal) * normal;
-        let rel = self.deck_frame(t, gear);
-        let q_rel = st.world_from_ship.inverse() * now.world_from_body;
-        let (_, pitch, roll) = q_rel.to_euler(EulerRot::ZYX);
-        self.touchdown = Some(Touchdown {
-            time_s: t,
-            longitudinal_error_m: rel.x,
-            lateral_error_m: rel.y,
-            position_error_m: (rel.x * rel.x + rel.y * rel.y).sqrt(),
-            sink_rate_mps: sink,
-            relative_speed_mps: tangential.length(),
-            relative_roll_deg: roll.to_degrees(),
-            relative_pitch_deg: pitch.to_degrees(),
-            contact_event: self.world.contact_event_seen(),
-            deck_velocity_rapier_mps: deck_v_rapier,
-            deck_velocity_analytic_mps: deck_v_analytic,
-        });
-        self.touchdown_gear_deck_m = rel;
-        let limits = &self.scenario.touchdown;
-        let (outcome, reason) = if sink > limits.crash_sink_rate_mps {
-            (
-                Outcome::Crashed,
-                Some(format!(
-                    "the gear met the ship at t = {t:.3} s sinking at {sink:.2} m/s relative to the deck, beyond \
-                     touchdown.crash_sink_rate_mps = {} m/s (the gear's ultimate load)",
-                    limits.crash_sink_rate_mps
-                )),
-            )
-        } else if !contacts.gear_on_deck {
-            (
-                Outcome::MissedDeck,
-                Some(format!(
-                    "first contact at t = {t:.3} s was off the flight deck (gear {:.2} m along and {:.2} m across \
-                     from the target)",
-                    rel.x, rel.y
-                )),
-            )
-        } else if sink > limits.max_sink_rate_mps {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s sinking at {sink:.2} m/s relative to it, beyond \
-                     touchdown.max_sink_rate_mps = {} m/s",
-                    limits.max_sink_rate_mps
-                )),
-            )
-        } else if roll.to_degrees().abs() > limits.max_relative_roll_deg {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s rolled {:.1}° relative to it, beyond \
-                     touchdown.max_relative_roll_deg = {}°",
-                    roll.to_degrees(),
-                    limits.max_relative_roll_deg
-                )),
-            )
-        } else if pitch.to_degrees().abs() > limits.max_relative_pitch_deg {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s pitched {:.1}° relative to it, beyond \
-                     touchdown.max_relative_pitch_deg = {}°",
-                    pitch.to_degrees(),
-                    limits.max_relative_pitch_deg
-                )),
-            )
-        } else if tangential.length() > limits.max_drift_speed_mps {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s drifting at {:.2} m/s relative to it in its plane, \
-                     beyond touchdown.max_drift_speed_mps = {} m/s",
-                    tangential.length(),
-                    limits.max_drift_speed_mps
-                )),
-            )
-        } else {
-            (Outcome::Landed, None)
-        };
-        if limits.deck_lock && outcome != Outcome::Crashed {
-            let probe_body_m = DVec3::new(0.0, 0.0, -self.params.gear_height_m);
-            let probe = self.deck_frame(t, now.position_m + now.world_from_body * probe_body_m);
-            if (probe.x * probe.x + probe.y * probe.y).sqrt() <= limits.deck_lock_radius_m {
-                let d = &self.ship.geometry.parts[0];
-                self.world
-                    .latch_to_ship(probe_body_m, d.center_m.z + d.half_extents_m.z);
-            }
-        }
-        self.outcome = Some(outcome);
-        self.reason = reason;
-        self.mode = Mode::Touchdown;
-        self.in_contact = true;
-        self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;
-        self.vehicle.touch_down();
-    }
-
-    fn record(&mut self, uav: BodyState) {
-        let t = self.time_s();
-        let r = self.reference.at(t);
-        let st = self.ship.state(t);
-        let (yaw, pitch, roll) = uav.world_from_body.to_euler(EulerRot::ZYX);
-        let normal = st.world_from_ship * DVec3::Z;
-        let gear_h = (self.gear_centre(&uav) - st.target.p).dot(normal);
-        let contacts = if self.mode == Mode::Touchdown {
-            self.in_contact
-        } else {
-            false
-        };
-        self.samples.push(Sample {
-            t_s: t,
-            position_m: uav.position_m,
-            velocity_mps: uav.velocity_mps,
-            attitude_deg: DVec3::new(roll.to_degrees(), pitch.to_degrees(), yaw.to_degrees()),
-            ref_position_m: r.jet.p,
-            ref_velocity_mps: r.jet.v,
-            error_m: uav.position_m - r.jet.p,
-            wind_mps: self.last_wind_mps,
-            disturbance_n: self.last_drag_n,
-            disturbance_estimate_n: self
-                .last_control
-                .disturbance_estimate_n
-                .unwrap_or(DVec3::ZERO),
-            force_cmd_n: self.last_control.force_cmd_n,
-            force_applied_n: self.vehicle.propulsion_n(),
-            saturated: self.vehicle.saturated(),
-            sliding_surface_mps: self.last_control.sliding_surface_mps,
-            deck_target_m: st.target.p,
-            deck_roll_deg: st.roll_rad.to_degrees(),
-            deck_pitch_deg: st.pitch_rad.to_degrees(),
-            deck_heave_m: st.heave_m,
-            gear_height_above_deck_m: gear_h,
-            phase: r.phase.index(),
-            touchdown_mode: self.mode == Mode::Touchdown,
-            gear_on_deck: contacts,
-            thrust_n: self.vehicle.thrust_n(),
-            tilt_deg: (uav.world_from_body * DVec3::Z)
-                .z
-                .clamp(-1.0, 1.0)
-                .acos()
-                .to_degrees(),
-            gear_load_n: self.gear_load_n,
-        });
     }
 
     /// Runs to the end and returns the finished run.
@@ -994,11 +776,10 @@ impl Sim {
                 deck_locked: self.world.latched(),
             }
         });
-        let observer_gain =
-            (self.kind == ControllerKind::SmcDob).then_some(self.scenario.controller.observer_gain);
         Run {
             scenario_name: self.scenario.name.clone(),
-            controller: self.kind,
+            controller: self.controller.name().to_string(),
+            parameters: self.controller.parameters(),
             touchdown: self.touchdown,
             after,
             outcome: self.outcome.unwrap_or(Outcome::Timeout),
@@ -1006,15 +787,33 @@ impl Sim {
             sim_time_s: self.time_s(),
             steps: self.step,
             gusts: self.wind.gusts().to_vec(),
-            observer_gain,
             nominal_touchdown_s: self.reference.touchdown_s(),
             glide_end_s: self.reference.glide_end_s(),
             samples: self.samples,
+            telemetry: self.telemetry,
+            vehicle_telemetry: self.vehicle_telemetry,
         }
     }
 }
 
-/// Flies one landing of `scenario` with `kind` to the end.
+/// Flies one landing of `scenario` with the built-in controller `kind` to the end.
 pub fn run(scenario: &Scenario, kind: ControllerKind) -> Result<Run, SimError> {
     Ok(Sim::new(scenario, kind)?.run())
+}
+
+/// Flies one landing of `scenario` with `controller` to the end; see [`Sim::with_controller`].
+pub fn run_with(scenario: &Scenario, controller: Box<dyn Controller>) -> Result<Run, SimError> {
+    Ok(Sim::with_controller(scenario, controller)?.run())
+}
+
+/// The scenario's validation, as a [`SimError`].
+fn validate(scenario: &Scenario) -> Result<(), SimError> {
+    scenario.validate().map_err(|e| {
+        SimError::Invalid(
+            e.iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join("; "),
+        )
+    })
 }
