@@ -15,14 +15,23 @@ use std::path::{Path, PathBuf};
 pub const PAPER_TOML: &str = include_str!("../scenarios/paper.toml");
 
 /// The sea-state-5 scenario: the paper's approach through moderate Dryden turbulence, the two gusts, the ship's
-/// airwake and a sea-state-5 deck (`--preset sea-state-5`).
+/// airwake and a sea-state-5 deck, flown by the multirotor (`--preset sea-state-5`).
 pub const SEA_STATE_5_TOML: &str = include_str!("../scenarios/sea-state-5.toml");
+
+/// The same environment flown by the paper's point-force body (`--preset sea-state-5-point-force`).
+pub const SEA_STATE_5_POINT_FORCE_TOML: &str =
+    include_str!("../scenarios/sea-state-5-point-force.toml");
 
 /// The paper's approach, gusts and ship flown by a 40 kg X8 multirotor (`--preset paper-multirotor`).
 pub const PAPER_MULTIROTOR_TOML: &str = include_str!("../scenarios/paper-multirotor.toml");
 
 /// Names of the built-in presets, in the order `--help` lists them.
-pub const PRESET_NAMES: &[&str] = &["paper", "paper-multirotor", "sea-state-5"];
+pub const PRESET_NAMES: &[&str] = &[
+    "paper",
+    "paper-multirotor",
+    "sea-state-5",
+    "sea-state-5-point-force",
+];
 
 /// The TOML text of a built-in preset.
 pub fn preset_toml(name: &str) -> Option<&'static str> {
@@ -30,6 +39,7 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
         "paper" => Some(PAPER_TOML),
         "paper-multirotor" => Some(PAPER_MULTIROTOR_TOML),
         "sea-state-5" => Some(SEA_STATE_5_TOML),
+        "sea-state-5-point-force" => Some(SEA_STATE_5_POINT_FORCE_TOML),
         _ => None,
     }
 }

@@ -447,7 +447,7 @@ fn paper_preset_has_no_environment_sections() {
 
 #[test]
 fn sea_state_5_preset_lands_with_smc_dob_and_is_deterministic() {
-    let s = Scenario::preset("sea-state-5").unwrap();
+    let s = Scenario::preset("sea-state-5-point-force").unwrap();
     assert_eq!(
         s.wind.turbulence.as_ref().unwrap().intensity,
         Some(TurbulenceIntensity::Moderate)
@@ -487,7 +487,7 @@ fn sea_state_5_preset_lands_with_smc_dob_and_is_deterministic() {
 
 #[test]
 fn bad_environment_sections_name_the_key() {
-    let base = shipland::scenario::SEA_STATE_5_TOML;
+    let base = shipland::scenario::SEA_STATE_5_POINT_FORCE_TOML;
     let cases = [
         (
             base.replace(
@@ -572,19 +572,19 @@ fn env_plots_writes_every_figure_and_preset_prints_sea_state_5() {
     let _ = std::fs::remove_dir_all(&dir);
 
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_shipland"))
-        .args(["preset", "sea-state-5"])
+        .args(["preset", "sea-state-5-point-force"])
         .output()
         .unwrap();
     assert!(out.status.success());
     assert_eq!(
         String::from_utf8_lossy(&out.stdout),
-        shipland::scenario::SEA_STATE_5_TOML
+        shipland::scenario::SEA_STATE_5_POINT_FORCE_TOML
     );
 }
 
 #[test]
 fn von_karman_and_jonswap_are_selectable_in_a_scenario() {
-    let text = shipland::scenario::SEA_STATE_5_TOML
+    let text = shipland::scenario::SEA_STATE_5_POINT_FORCE_TOML
         .replace("model = \"dryden\"", "model = \"von-karman\"")
         .replace("spectrum = \"pierson-moskowitz\"", "spectrum = \"jonswap\"")
         .replace("intensity = \"moderate\"", "sigma_mps = 1.0");

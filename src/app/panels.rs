@@ -4,7 +4,7 @@
 use super::orbit::Orbit;
 use super::state::{AppState, CameraMode, Jump, SPEED_RANGE};
 use crate::render::CameraKind;
-use crate::scenario::{Axes3, ControllerKind};
+use crate::scenario::{Axes3, ControllerKind, VehicleKind};
 use egui::{Color32, DragValue, Key, RichText};
 
 /// What the panels ask of the window this frame.
@@ -401,6 +401,46 @@ fn scenario_ui(ui: &mut egui::Ui, state: &mut AppState, actions: &mut UiActions)
                 }
             });
             errors_ui(ui, state, "ship.motion");
+        });
+
+    egui::CollapsingHeader::new("Vehicle (uav)")
+        .default_open(true)
+        .show(ui, |ui| {
+            let kind = state.draft.uav.kind;
+            egui::ComboBox::from_label("kind")
+                .selected_text(kind.name())
+                .show_ui(ui, |ui| {
+                    for k in VehicleKind::ALL {
+                        if ui.selectable_label(kind == k, k.name()).clicked() && k != kind {
+                            // another kind brings its whole vehicle: the [uav] section of the preset that flies it
+                            // (the paper's point-force body or paper-multirotor's X8), mass and gear kept
+                            let preset = match k {
+                                VehicleKind::PointForce => "paper",
+                                VehicleKind::Multirotor => "paper-multirotor",
+                            };
+                            if let Ok(p) = crate::scenario::Scenario::preset(preset) {
+                                let mass_kg = state.draft.uav.mass_kg;
+                                state.draft.uav = p.uav;
+                                state.draft.uav.mass_kg = mass_kg;
+                                changed = true;
+                            }
+                        }
+                    }
+                });
+            egui::Grid::new("uav").num_columns(2).show(ui, |ui| {
+                ui.label("mass (kg)");
+                changed |= num(ui, &mut state.draft.uav.mass_kg, 0.1);
+                ui.end_row();
+                if let Some(m) = state.draft.uav.multirotor.as_mut() {
+                    ui.label("max tilt (°)");
+                    changed |= num(ui, &mut m.max_tilt_deg, 0.5);
+                    ui.end_row();
+                    ui.label("motor lag τ (s)");
+                    changed |= num(ui, &mut m.motor_time_constant_s, 0.001);
+                    ui.end_row();
+                }
+            });
+            errors_ui(ui, state, "uav");
         });
 
     egui::CollapsingHeader::new("Controller (controller)")

@@ -6,7 +6,7 @@ use super::camera::{Camera, CameraKind};
 use super::mesh::{
     LineInstance, Lines, MeshVertex, OverlayVertex, Rgba, Triangles, star_points, z_to,
 };
-use super::scene::{Scene, SceneSnapshot};
+use super::scene::{Scene, SceneSnapshot, UavShape};
 use super::text::{TextAtlas, TextSize};
 use crate::ship::ShipPartKind;
 use bytemuck::{Pod, Zeroable};
@@ -1307,7 +1307,15 @@ fn build_ship(t: &mut Triangles, scene: &Scene, snap: &SceneSnapshot, unscale: V
 }
 
 /// The UAV: fuselage, four arms with rotors, landing gear. `scale` enlarges it about its feet (for far cameras).
-fn build_uav(t: &mut Triangles, scene: &Scene, pos: Vec3, q: Quat, scale: f32, unscale: Vec3) {
+fn build_uav(
+    t: &mut Triangles,
+    scene: &Scene,
+    pos: Vec3,
+    q: Quat,
+    scale: f32,
+    unscale: Vec3,
+    rotor_speed_frac: &[f32],
+) {
     let u = &scene.uav;
     let lift = q * Vec3::Z * (u.gear_height_m * (scale - 1.0));
     let m = Mat4::from_translation(pos)
@@ -1324,7 +1332,15 @@ fn build_uav(t: &mut Triangles, scene: &Scene, pos: Vec3, q: Quat, scale: f32, u
         dark,
     );
     let arm_len = (he.x * he.x + he.y * he.y).sqrt();
-    for (sx, sy) in [(1.0f32, 1.0f32), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+    if u.rotor_count > 0 {
+        build_rotors(t, &m, u, rotor_speed_frac, dark);
+    }
+    let generic_arms: &[(f32, f32)] = if u.rotor_count > 0 {
+        &[]
+    } else {
+        &[(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+    };
+    for &(sx, sy) in generic_arms {
         let dir = Vec3::new(sx * he.x, sy * he.y, 0.0) / arm_len;
         let yaw = dir.y.atan2(dir.x);
         let arm = m
@@ -1364,6 +1380,38 @@ fn build_uav(t: &mut Triangles, scene: &Scene, pos: Vec3, q: Quat, scale: f32, u
     }
 }
 
+/// A multirotor's arms, hubs and rotor discs at their real positions and radius; each disc's colour goes from grey at
+/// idle to orange at top speed, so the discs show what the mixer asks of each rotor.
+fn build_rotors(t: &mut Triangles, m: &Mat4, u: &UavShape, speed_frac: &[f32], dark: [f32; 4]) {
+    let idle = Vec3::new(0.30, 0.31, 0.34);
+    let top = Vec3::new(0.95, 0.45, 0.05);
+    for (k, hub_pos) in u.rotors_m[..u.rotor_count].iter().enumerate() {
+        let r = Vec3::new(hub_pos.x, hub_pos.y, 0.0);
+        let len = r.length();
+        if len > 1e-3 {
+            let arm = *m * Mat4::from_translation(r * 0.5) * Mat4::from_rotation_z(r.y.atan2(r.x));
+            t.cuboid(&arm, Vec3::new(len * 0.5, 0.04, 0.03), dark);
+        }
+        let hub = *m * Mat4::from_translation(*hub_pos - Vec3::Z * 0.03);
+        t.cylinder(&hub, 0.06, 0.06, 8, dark);
+        let f = speed_frac.get(k).copied().unwrap_or(0.0).clamp(0.0, 1.0);
+        let c = idle.lerp(top, f);
+        let disc = *m * Mat4::from_translation(*hub_pos + Vec3::Z * 0.03);
+        t.cylinder(
+            &disc,
+            u.rotor_radius_m,
+            0.01,
+            24,
+            Rgba::rgb(
+                (c.x * 255.0) as u8,
+                (c.y * 255.0) as u8,
+                (c.z * 255.0) as u8,
+            )
+            .linear(),
+        );
+    }
+}
+
 /// What depends on the view: the UAV (enlarged when far), markers kept a fixed size on screen, gust arrows' heads.
 fn build_view_meshes(
     t: &mut Triangles,
@@ -1391,6 +1439,7 @@ fn build_view_meshes(
         snap.world_from_uav,
         scale,
         inv,
+        &snap.rotor_speed_frac[..scene.uav.rotor_count],
     );
 
     let k = vh / 1080.0;

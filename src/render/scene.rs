@@ -31,7 +31,17 @@ pub struct UavShape {
     pub gear_wheelbase_m: f32,
     /// Centre of mass above the feet.
     pub gear_height_m: f32,
+    /// A multirotor's rotor hubs (body frame); the first `rotor_count` entries are used. None for the point-force
+    /// model, which is drawn with four generic arms.
+    pub rotors_m: [Vec3; MAX_DRAWN_ROTORS],
+    /// How many of `rotors_m` there are.
+    pub rotor_count: usize,
+    /// Rotor radius.
+    pub rotor_radius_m: f32,
 }
+
+/// The most rotors a scene draws (the multirotor's own limit).
+pub const MAX_DRAWN_ROTORS: usize = crate::vehicle::multirotor::MAX_ROTORS;
 
 /// Everything fixed over a run that the renderer draws.
 #[derive(Debug, Clone)]
@@ -68,6 +78,8 @@ pub struct Scene {
     pub ship_motion: ShipMotion,
     /// The UAV's shape.
     pub uav: UavShape,
+    /// Per logged sample, each rotor's speed fraction (empty without rotors).
+    pub rotor_speed_frac: Vec<[f32; MAX_DRAWN_ROTORS]>,
     /// Height of the sea surface.
     pub sea_level_m: f32,
     /// Last logged time.
@@ -91,6 +103,8 @@ pub struct SceneSnapshot {
     pub world_from_uav: glam::Quat,
     /// UAV velocity (from the trajectory).
     pub uav_velocity_mps: Vec3,
+    /// Each rotor's speed as a fraction of the way from ω_min to ω_max (for the first `rotor_count`).
+    pub rotor_speed_frac: [f32; MAX_DRAWN_ROTORS],
     /// How many trajectory points lie at or before `t_s` (the trail drawn).
     pub trail_len: usize,
 }
@@ -138,6 +152,34 @@ impl Scene {
             .collect();
         let touchdown = run.touchdown.map(|t| (t.time_s, position_at(t.time_s)));
         let u = &scenario.uav;
+        let mut rotors_m = [Vec3::ZERO; MAX_DRAWN_ROTORS];
+        let mut rotor_count = 0;
+        let mut rotor_radius_m = 0.0;
+        let mut rotor_speed_frac = Vec::new();
+        if let Some(m) = &u.multirotor {
+            rotor_count = m.rotors.len().min(MAX_DRAWN_ROTORS);
+            rotor_radius_m = m.rotor_radius_m as f32;
+            for (r, c) in rotors_m.iter_mut().zip(&m.rotors) {
+                *r = Vec3::from_array(c.position_m.map(|x| x as f32));
+            }
+            let vt = &run.vehicle_telemetry;
+            let idx: Vec<Option<usize>> = (1..=rotor_count)
+                .map(|i| vt.index(&format!("rotor_{i}_radps")))
+                .collect();
+            let span = (m.max_rotor_speed_radps - m.min_rotor_speed_radps).max(1e-9);
+            rotor_speed_frac = (0..run.samples.len())
+                .map(|row| {
+                    let mut f = [0.0f32; MAX_DRAWN_ROTORS];
+                    for (k, c) in idx.iter().enumerate() {
+                        if let Some(c) = c {
+                            f[k] = ((vt.value(row, *c) - m.min_rotor_speed_radps) / span)
+                                .clamp(0.0, 1.0) as f32;
+                        }
+                    }
+                    f
+                })
+                .collect();
+        }
         Scene {
             scenario_name: scenario.name.clone(),
             controller: run.controller.clone(),
@@ -155,7 +197,11 @@ impl Scene {
                 gear_track_m: u.gear_track_m as f32,
                 gear_wheelbase_m: u.gear_wheelbase_m as f32,
                 gear_height_m: u.gear_height_m as f32,
+                rotors_m,
+                rotor_count,
+                rotor_radius_m,
             },
+            rotor_speed_frac,
             end_s: times_s.last().copied().unwrap_or(0.0),
             times_s,
             actual_m,
@@ -197,6 +243,12 @@ impl Scene {
                 .as_quat();
             (p, v, q, j)
         };
+        let rotor_speed_frac = if self.rotor_speed_frac.is_empty() || n == 0 {
+            [0.0; MAX_DRAWN_ROTORS]
+        } else {
+            let j = self.times_s.partition_point(|&x| x <= t).clamp(1, n);
+            self.rotor_speed_frac[(j - 1).min(self.rotor_speed_frac.len() - 1)]
+        };
         SceneSnapshot {
             t_s: t,
             ship_origin_m: v3(st.origin_m),
@@ -205,6 +257,7 @@ impl Scene {
             uav_position_m: pos,
             world_from_uav: att,
             uav_velocity_mps: vel,
+            rotor_speed_frac,
             trail_len,
         }
     }

@@ -646,6 +646,15 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
     for (f, c) in FIGURE_FILES.iter().zip(captions) {
         b.push(Block::Figure(f.to_string(), c.to_string()));
     }
+    if scenario.uav.multirotor.is_some() {
+        b.push(Block::Figure(
+            figures::VEHICLE_FIGURE.to_string(),
+            "The multirotor: roll and pitch flown against the attitude loop's desired ones, the thrust axis's tilt \
+             against its limit, the rotor speeds against ω_min and ω_max, and the gear load (sum of the feet's normal \
+             forces) through touchdown."
+                .to_string(),
+        ));
+    }
     b
 }
 
