@@ -152,8 +152,8 @@ mod tests {
         );
     }
 
-    /// The desired frame is a rotation with b3 along the force, and its heading (b1 projected on the horizontal) is
-    /// the commanded one; past the tilt limit b3 sits exactly at the limit, in the force's horizontal direction.
+    /// The desired frame is a rotation with b3 along the force whose b1 is the commanded heading b1c projected on
+    /// the plane normal to b3 (b2 ⊥ b1c); past the tilt limit b3 sits exactly at the limit, in the force's horizontal direction.
     #[test]
     fn the_desired_attitude_points_the_thrust_axis_along_the_force_within_the_tilt_limit() {
         let c = ctl();
@@ -162,8 +162,9 @@ mod tests {
         assert!((rd.determinant() - 1.0).abs() < 1e-12);
         assert!((rd.transpose() * rd - DMat3::IDENTITY).abs_diff_eq(DMat3::ZERO, 1e-12));
         assert!(rd.z_axis.angle_between(f) < 1e-12);
-        let b1 = rd.x_axis;
-        assert!((b1.y.atan2(b1.x) - 0.4).abs() < 1e-12);
+        // Lee's heading: b1d is b1c projected on the plane normal to b3d, so b2d is normal to b1c
+        let b1c = DVec3::new(0.4f64.cos(), 0.4f64.sin(), 0.0);
+        assert!(rd.y_axis.dot(b1c).abs() < 1e-12 && rd.x_axis.dot(b1c) > 0.9);
         let steep = DVec3::new(0.0, 400.0, 100.0);
         let b3 = c.thrust_axis(steep);
         assert!((b3.angle_between(DVec3::Z) - 45f64.to_radians()).abs() < 1e-12);
