@@ -16,6 +16,7 @@ use crate::jet::{Jet, Jet3, smoothstep5};
 use crate::scenario::Scenario;
 use crate::ship::ShipMotion;
 use glam::DVec3;
+use serde::{Deserialize, Serialize};
 
 /// Which part of the approach the reference is in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -213,6 +214,26 @@ impl Reference {
     pub fn hover_com_height_m(&self) -> f64 {
         self.hover_com_m
     }
+}
+
+/// `[approach]`: the reference trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ApproachConfig {
+    /// Where the UAV is at t = 0 (world frame).
+    pub start_m: [f64; 3],
+    /// Duration of the straight glide slope at constant relative velocity.
+    pub glide_duration_s: f64,
+    /// First part of the ITP: deceleration to a hover over the target.
+    pub decel_duration_s: f64,
+    /// Second part of the ITP: vertical descent onto the deck.
+    pub descent_duration_s: f64,
+    /// Height of the gear above the target at the hover that ends the deceleration.
+    pub hover_height_m: f64,
+    /// Sink rate relative to the deck at which the reference meets it.
+    pub touchdown_sink_rate_mps: f64,
+    /// How long the reference takes to blend from the deck's mean motion to its real heave, pitch and roll.
+    pub deck_follow_blend_s: f64,
 }
 
 #[cfg(test)]

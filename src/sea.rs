@@ -22,7 +22,8 @@
 //! `ω = g / (U cos β)`) are left out.
 
 use crate::rng::{Rng, STREAM_SEA};
-use crate::scenario::{RaoConfig, SeaConfig, ShipConfig, WaveSpectrumKind};
+use crate::ship::ShipConfig;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Standard gravity, used for the deep-water dispersion relation `k = ω²/g` of the waves.
@@ -260,6 +261,110 @@ impl SeaMotion {
             .map(|c| 0.5 * c.amplitude * c.amplitude)
             .sum::<f64>())
         .sqrt()
+    }
+}
+
+/// Which wave spectrum `[ship.sea]` uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum WaveSpectrumKind {
+    /// ITTC two-parameter / Pierson–Moskowitz (Bretschneider) in Hs and T0.
+    #[default]
+    #[serde(rename = "pierson-moskowitz", alias = "ittc")]
+    PiersonMoskowitz,
+    /// JONSWAP (fetch-limited), with peak enhancement `gamma`.
+    #[serde(rename = "jonswap")]
+    Jonswap,
+}
+
+/// One motion's response amplitude operator: a damped second-order oscillator in the encounter frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RaoConfig {
+    /// Undamped natural period of the motion.
+    pub natural_period_s: f64,
+    /// Damping ratio ζ.
+    pub damping_ratio: f64,
+    /// Static gain on the excitation (heave: m/m; pitch and roll: rad of motion per rad of wave slope).
+    pub gain: f64,
+}
+
+fn default_heave_rao() -> RaoConfig {
+    RaoConfig {
+        natural_period_s: 6.5,
+        damping_ratio: 0.35,
+        gain: 0.9,
+    }
+}
+fn default_pitch_rao() -> RaoConfig {
+    RaoConfig {
+        natural_period_s: 6.0,
+        damping_ratio: 0.4,
+        gain: 0.45,
+    }
+}
+fn default_roll_rao() -> RaoConfig {
+    RaoConfig {
+        natural_period_s: 10.0,
+        damping_ratio: 0.15,
+        gain: 1.0,
+    }
+}
+fn default_gamma() -> f64 {
+    3.3
+}
+fn default_wave_direction() -> f64 {
+    135.0
+}
+fn default_components() -> usize {
+    64
+}
+
+/// `[ship.sea]`: a seaway given by a spectrum, and the ship's response to it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeaConfig {
+    /// `pierson-moskowitz` (alias `ittc`) or `jonswap`.
+    #[serde(default)]
+    pub spectrum: WaveSpectrumKind,
+    /// Sea-state number 2–9, giving Hs and T0 from the table in [`crate::sea::SEA_STATES`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea_state: Option<u8>,
+    /// Significant wave height (overrides the sea state's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub significant_height_m: Option<f64>,
+    /// Modal (peak) period T0 (overrides the sea state's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_period_s: Option<f64>,
+    /// JONSWAP peak enhancement γ.
+    #[serde(default = "default_gamma")]
+    pub gamma: f64,
+    /// Direction the waves come from relative to the ship's course: 180 head seas, 90 beam, 0 following.
+    #[serde(default = "default_wave_direction")]
+    pub wave_direction_deg: f64,
+    /// Number of wave components in the synthesis.
+    #[serde(default = "default_components")]
+    pub components: usize,
+    /// Seed of the random wave frequencies and phases (its own, so one sea can be flown through many turbulences).
+    #[serde(default)]
+    pub seed: u64,
+    /// Heave RAO.
+    #[serde(default = "default_heave_rao")]
+    pub heave_rao: RaoConfig,
+    /// Pitch RAO.
+    #[serde(default = "default_pitch_rao")]
+    pub pitch_rao: RaoConfig,
+    /// Roll RAO.
+    #[serde(default = "default_roll_rao")]
+    pub roll_rao: RaoConfig,
+}
+
+impl SeaConfig {
+    /// Hs and T0: the explicit values, else the sea state's; `None` if neither gives both.
+    pub fn hs_t0(&self) -> Option<(f64, f64)> {
+        let table = self.sea_state.and_then(crate::sea::sea_state);
+        let hs = self.significant_height_m.or(table.map(|t| t.0))?;
+        let t0 = self.peak_period_s.or(table.map(|t| t.1))?;
+        Some((hs, t0))
     }
 }
 

@@ -7,8 +7,9 @@
 //! surface is then at `z = −freeboard`.
 
 use crate::jet::{Jet, Jet3, JetMat3};
-use crate::scenario::{ShipConfig, SinusoidDeg, SinusoidM};
+use crate::sea::SeaConfig;
 use glam::{DQuat, DVec3};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// What a box of the ship is, which decides what a contact with it means.
@@ -310,6 +311,94 @@ impl ShipMotion {
     pub fn sea_level_m(&self) -> f64 {
         self.origin0_m.z
     }
+}
+
+/// One sinusoid of a motion: `amplitude · sin(2π t / period + phase)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidM {
+    /// Amplitude in metres.
+    pub amplitude_m: f64,
+    /// Period.
+    pub period_s: f64,
+    /// Phase at t = 0.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// One sinusoid of an angle.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SinusoidDeg {
+    /// Amplitude in degrees.
+    pub amplitude_deg: f64,
+    /// Period.
+    pub period_s: f64,
+    /// Phase at t = 0.
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// `[ship.motion]`: heave, pitch and roll as sums of sinusoids.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipMotionConfig {
+    /// Heave of the ship's reference point (up positive).
+    #[serde(default)]
+    pub heave: Vec<SinusoidM>,
+    /// Pitch about the ship's y axis (right-handed, so positive is bow down).
+    #[serde(default)]
+    pub pitch: Vec<SinusoidDeg>,
+    /// Roll about the ship's x axis (right-handed with y to port, so positive is starboard side down).
+    #[serde(default)]
+    pub roll: Vec<SinusoidDeg>,
+}
+
+/// `[ship]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipConfig {
+    /// Forward speed over the ground.
+    pub speed_mps: f64,
+    /// Course, degrees from the world x axis towards y.
+    #[serde(default)]
+    pub heading_deg: f64,
+    /// Length of the hull.
+    pub length_m: f64,
+    /// Beam of the hull.
+    pub beam_m: f64,
+    /// Height of the flight deck above the sea surface.
+    pub freeboard_m: f64,
+    /// Depth of the hull below the sea surface.
+    pub draft_m: f64,
+    /// Length of the flight deck, from the stern forward.
+    pub deck_length_m: f64,
+    /// Hangar: length, width and height above the deck.
+    pub hangar_size_m: [f64; 3],
+    /// Superstructure forward of the hangar: length, width and height above the deck.
+    pub superstructure_size_m: [f64; 3],
+    /// The landing target on the deck, in the ship frame, measured from the stern along x and from the centreline
+    /// along y: `[distance_forward_of_stern, lateral]`.
+    pub target_from_stern_m: [f64; 2],
+    /// Friction coefficient between the flight deck and the gear's feet (non-skid deck paint: about 0.8 dry).
+    #[serde(
+        default = "default_deck_friction",
+        skip_serializing_if = "is_default_deck_friction"
+    )]
+    pub deck_friction: f64,
+    /// Heave, pitch and roll.
+    #[serde(default)]
+    pub motion: ShipMotionConfig,
+    /// Heave, pitch and roll synthesised from a wave spectrum (added to `motion`'s sinusoids); none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea: Option<SeaConfig>,
+}
+
+fn default_deck_friction() -> f64 {
+    crate::world::DECK_FRICTION
+}
+fn is_default_deck_friction(v: &f64) -> bool {
+    *v == crate::world::DECK_FRICTION
 }
 
 #[cfg(test)]

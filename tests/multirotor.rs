@@ -9,7 +9,7 @@ use glam::{DMat3, DQuat, DVec3};
 use shipland::scenario::{ControllerKind, Scenario, VehicleKind};
 use shipland::sim::{self, Outcome};
 use shipland::vehicle::{AirData, Multirotor, UavParams, VehicleModel};
-use shipland::world::{BodyState, World};
+use shipland::world::{BodyState, ContactParams, World};
 
 const DT_S: f64 = 0.002;
 const G_MPS2: f64 = 9.80665;
@@ -56,8 +56,10 @@ impl Rig {
                 world_from_body: DQuat::IDENTITY,
                 angvel_radps: DVec3::ZERO,
             },
-            s.ship.deck_friction,
-            None,
+            ContactParams {
+                deck_friction: s.ship.deck_friction,
+                gear: None,
+            },
         );
         Rig {
             params,
@@ -218,8 +220,10 @@ fn a_torque_free_spinning_body_conserves_angular_momentum() {
             world_from_body: DQuat::IDENTITY,
             angvel_radps: w0,
         },
-        0.8,
-        None,
+        ContactParams {
+            deck_friction: 0.8,
+            gear: None,
+        },
     );
     let l = |b: BodyState| {
         let r = DMat3::from_quat(b.world_from_body);
@@ -309,11 +313,14 @@ fn the_deck_lock_holds_the_vehicle_on_a_deck_rolling_30_degrees() {
     assert!(run.sim_time_s > run.touchdown.unwrap().time_s + 9.9);
 }
 
+/// An edit of a scenario.
+type Edit = fn(&mut Scenario);
+
 /// Each refusal names its key path: a layout that cannot hover with margin, a mixer that cannot be inverted, a
 /// negative coefficient, a tilt limit at 90°.
 #[test]
 fn layouts_that_cannot_fly_are_refused_with_their_key_paths() {
-    let cases: [(&str, fn(&mut Scenario)); 4] = [
+    let cases: [(&str, Edit); 4] = [
         ("uav.multirotor.max_rotor_speed_radps", |s| {
             // top thrust 8 k_f ω² = 1.05 × the weight
             s.uav.multirotor.as_mut().unwrap().max_rotor_speed_radps = 303.0

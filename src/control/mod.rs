@@ -11,17 +11,18 @@
 //! [`ControllerKind`]; the rest of the crate knows a controller only by its name, channels and parameters.
 
 pub mod attitude;
+mod config;
 mod observer;
 mod pid;
 mod smc;
 
 pub use attitude::{AttitudeCommand, GeometricAttitude};
+pub use config::{ControllerConfig, ControllerKind, PidConfig};
 pub use observer::DisturbanceObserver;
 pub use pid::PidController;
 pub use smc::SmcController;
 
 use crate::jet::Jet3;
-use crate::scenario::{ControllerConfig, ControllerKind};
 use glam::DVec3;
 
 /// What a controller is given at each update.

@@ -18,7 +18,7 @@ use crate::ship::ShipMotion;
 use crate::vehicle::{AirData, DeckUnder, Multirotor, PointForce, UavParams, VehicleModel};
 use crate::wind::{Wind, WindField};
 use glam::{DQuat, DVec2, DVec3, EulerRot};
-use world::{BodyState, GearStroke, World};
+use world::{BodyState, ContactParams, GearStroke, World};
 
 pub mod log;
 pub mod touchdown;
@@ -28,7 +28,7 @@ pub use log::{
     COLUMNS, Column, Format, MAX_LOG_SAMPLES, Sample, Source, Telemetry, Vec3Channel, column,
     column_names,
 };
-pub use touchdown::{AfterTouchdown, BOUNCE_MIN_S, Outcome, Touchdown};
+pub use touchdown::{AfterTouchdown, BOUNCE_MIN_S, Outcome, Touchdown, TouchdownConfig};
 
 /// Flight mode of the vehicle.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -337,8 +337,10 @@ impl Sim {
             (st0.origin_m, st0.world_from_ship),
             &params,
             uav0,
-            s.ship.deck_friction,
-            gear,
+            ContactParams {
+                deck_friction: s.ship.deck_friction,
+                gear,
+            },
         );
         let foot = params.gear_feet_body_m[0];
         let tip_over_rad = match s.touchdown.tip_over_deg {

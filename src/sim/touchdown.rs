@@ -7,7 +7,7 @@ use super::world::{BodyState, ContactReport};
 use super::{Mode, Sim};
 use glam::DVec3;
 use glam::EulerRot;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
@@ -237,5 +237,79 @@ impl Sim {
         let rel = self.deck_frame(self.time_s(), self.gear_centre(uav));
         let p_ship = rel + self.ship.geometry.target_ship_m;
         self.ship.geometry.over_flight_deck(p_ship) && rel.z.abs() < 0.5
+    }
+}
+
+/// `[touchdown]`: limits that decide the outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TouchdownConfig {
+    /// Relative sink rate above which the landing is `hard_landing` (the gear's limit load).
+    pub max_sink_rate_mps: f64,
+    /// Relative sink rate above which the gear fails and the landing is `crashed` (its ultimate load). The default,
+    /// 4.5 m/s, is 1.5 × the default limit of 3 m/s: the factor of safety between limit and ultimate loads of
+    /// FAR/CS 25.303, applied to the sink rate because a spring–damper gear's peak load grows with it linearly.
+    #[serde(default = "default_crash_sink")]
+    pub crash_sink_rate_mps: f64,
+    /// Largest roll relative to the deck at first contact for `landed`. Beyond it the first leg takes the impact
+    /// alone and throws the vehicle towards its rollover angle. The default, 10°, is a quarter of the static
+    /// rollover angle of the presets' gear (atan(0.45 / 0.5) = 42°); it is a design choice, not a standard's figure.
+    #[serde(default = "default_relative_attitude")]
+    pub max_relative_roll_deg: f64,
+    /// Largest pitch relative to the deck at first contact for `landed` (the same reasoning and default as roll).
+    #[serde(default = "default_relative_attitude")]
+    pub max_relative_pitch_deg: f64,
+    /// Largest speed relative to the deck in its plane (drift) at first contact for `landed`. The default, 1 m/s, is
+    /// what friction of 0.8 stops within 6 cm (v² / 2 μ g), inside the slide-path limit.
+    #[serde(default = "default_drift")]
+    pub max_drift_speed_mps: f64,
+    /// Largest slide path for `landed`: the total distance the gear centre travels on the deck after first contact
+    /// (not the net displacement). The default, 0.5 m, is a deck-lock grid's radius, half of 1 m: a vehicle that
+    /// slides farther has left the spot where it can be secured.
+    #[serde(default = "default_slide")]
+    pub max_slide_path_m: f64,
+    /// Roll or pitch relative to the deck after first contact beyond which the vehicle has `tipped_over`. Absent:
+    /// the gear's static rollover angle, atan(half track / gear height) for roll and atan(half wheelbase / gear
+    /// height) for pitch, past which the weight acts outside the feet and nothing brings the vehicle back.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tip_over_deg: Option<f64>,
+    /// A harpoon deck lock: at first contact with the probe (the point under the centre of mass at the feet's
+    /// height) within `deck_lock_radius_m` of the target, it latches into the deck's grid (a rapier joint).
+    #[serde(default)]
+    pub deck_lock: bool,
+    /// Radius of the deck-lock grid around the target.
+    #[serde(default = "default_grid_radius")]
+    pub deck_lock_radius_m: f64,
+}
+
+fn default_crash_sink() -> f64 {
+    4.5
+}
+fn default_relative_attitude() -> f64 {
+    10.0
+}
+fn default_drift() -> f64 {
+    1.0
+}
+fn default_slide() -> f64 {
+    0.5
+}
+fn default_grid_radius() -> f64 {
+    1.0
+}
+
+impl Default for TouchdownConfig {
+    fn default() -> Self {
+        TouchdownConfig {
+            max_sink_rate_mps: 3.0,
+            crash_sink_rate_mps: default_crash_sink(),
+            max_relative_roll_deg: default_relative_attitude(),
+            max_relative_pitch_deg: default_relative_attitude(),
+            max_drift_speed_mps: default_drift(),
+            max_slide_path_m: default_slide(),
+            tip_over_deg: None,
+            deck_lock: false,
+            deck_lock_radius_m: default_grid_radius(),
+        }
     }
 }

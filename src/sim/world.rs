@@ -62,6 +62,15 @@ pub struct GearStroke {
     pub damping_nspm: f64,
 }
 
+/// How the UAV meets the deck: the deck's friction and the gear's legs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactParams {
+    /// Friction between the flight deck and the gear (`ship.deck_friction`).
+    pub deck_friction: f64,
+    /// A stroking gear, or `None` for rigid feet (the paper's).
+    pub gear: Option<GearStroke>,
+}
+
 /// What touches what after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ContactReport {
@@ -143,9 +152,12 @@ impl World {
         ship_pose: (DVec3, DQuat),
         uav_params: &UavParams,
         uav: BodyState,
-        deck_friction: f64,
-        gear: Option<GearStroke>,
+        contact: ContactParams,
     ) -> World {
+        let ContactParams {
+            deck_friction,
+            gear,
+        } = contact;
         let mut physics = PhysicsWorld {
             gravity: DVec3::new(0.0, 0.0, -gravity_mps2),
             ..PhysicsWorld::default()

@@ -13,14 +13,15 @@
 //! velocities, and applies their wrenches.
 
 pub mod aero;
+mod config;
 pub mod multirotor;
 mod point_force;
 
 pub use aero::drag_force_n;
+pub use config::{UavConfig, VehicleKind};
 pub use multirotor::{Multirotor, MultirotorConfig};
 pub use point_force::{Actuator, PointForce, attitude_torque_nm};
 
-use crate::scenario::UavConfig;
 use crate::world::BodyState;
 use glam::{DQuat, DVec2, DVec3};
 

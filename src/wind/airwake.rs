@@ -18,8 +18,8 @@
 //! ship's pose at the time asked, and the velocity rotated back to the world. There is no wake when the relative wind
 //! blows from astern.
 
+use super::AirwakeConfig;
 use super::Wind;
-use crate::scenario::AirwakeConfig;
 use crate::ship::{ShipMotion, ShipPartKind};
 use glam::{DQuat, DVec3};
 

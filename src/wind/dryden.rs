@@ -26,8 +26,8 @@
 //! correlation time, never the variance.
 
 use super::turbulence::{FormingFilters, Turbulence};
+use super::{TurbulenceConfig, TurbulenceIntensity};
 use crate::rng::Rng;
-use crate::scenario::{TurbulenceConfig, TurbulenceIntensity};
 use std::f64::consts::PI;
 
 /// Feet to metres.

@@ -1,8 +1,8 @@
 //! The discrete 1-cosine gust of MIL-F-8785C, in time: it rises as `(1 − cos(π t / T_rise)) / 2`, holds its peak,
 //! and decays as the mirror image of a 1-cosine over `T_decay`. The profile and its slope are continuous.
 
+use super::GustConfig;
 use super::Wind;
-use crate::scenario::GustConfig;
 use glam::DVec3;
 use std::f64::consts::PI;
 

@@ -5,18 +5,21 @@
 //! wind acts on the UAV only as a physical force: drag on the air-relative velocity (see [`crate::vehicle`]).
 
 pub mod airwake;
+mod config;
 pub mod dryden;
 mod gust;
 pub mod turbulence;
 pub mod vonkarman;
 
 pub use airwake::ShipAirwake;
+pub use config::{
+    AirwakeConfig, GustConfig, TurbulenceConfig, TurbulenceIntensity, TurbulenceModel, WindConfig,
+};
 pub use dryden::DrydenTurbulence;
 pub use gust::OneMinusCosineGust;
 pub use turbulence::{FormingFilters, Turbulence};
 pub use vonkarman::VonKarmanTurbulence;
 
-use crate::scenario::WindConfig;
 use glam::DVec3;
 
 /// A wind field: the air's velocity at a time and place.

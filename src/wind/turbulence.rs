@@ -2,10 +2,10 @@
 //! forming filters with the altitude's scale lengths and intensities ([`Turbulence`]). A model is its filters
 //! ([`FormingFilters`]): [`super::dryden::DrydenFilters`], [`super::vonkarman::VonKarmanFilters`].
 
+use super::TurbulenceConfig;
 use super::Wind;
 use super::dryden::{Severity, TurbulenceScales, scales};
 use crate::rng::{Rng, STREAM_TURBULENCE};
-use crate::scenario::TurbulenceConfig;
 use glam::DVec3;
 
 /// Where and how fast the vehicle flies through the air mass, as the turbulence filters need it.

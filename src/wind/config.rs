@@ -1,0 +1,122 @@
+//! `[wind]`: steady wind, discrete gusts, continuous turbulence and the ship's airwake.
+
+use serde::{Deserialize, Serialize};
+
+/// One 1-cosine discrete gust (MIL-F-8785C form, in time): rise, hold, mirrored decay.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustConfig {
+    /// Label shown in plots and summaries.
+    pub name: String,
+    /// Onset time.
+    pub start_s: f64,
+    /// Peak wind velocity vector (world frame).
+    pub peak_mps: [f64; 3],
+    /// Rise time, `(1 − cos(π t / T_rise)) / 2`.
+    pub rise_s: f64,
+    /// Time at the peak.
+    pub hold_s: f64,
+    /// Decay time (mirrored rise).
+    pub decay_s: f64,
+}
+
+/// `[wind]`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindConfig {
+    /// Steady wind velocity (world frame; the air moves this way: a wind from ahead of a ship on +x is `[-5, 0, 0]`).
+    #[serde(default)]
+    pub steady_mps: [f64; 3],
+    /// Discrete gusts.
+    #[serde(default)]
+    pub gusts: Vec<GustConfig>,
+    /// Continuous turbulence (Dryden or von Kármán) along the vehicle's path; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turbulence: Option<TurbulenceConfig>,
+    /// The ship's steady airwake behind the hangar; none if absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub airwake: Option<AirwakeConfig>,
+}
+
+/// Which continuous turbulence model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TurbulenceModel {
+    /// Dryden (MIL-F-8785C rational spectra).
+    #[serde(rename = "dryden")]
+    Dryden,
+    /// von Kármán through the MIL-HDBK-1797 rational approximating filters.
+    #[serde(rename = "von-karman")]
+    VonKarman,
+}
+
+/// A named turbulence intensity (MIL-F-8785C): W20 = 15, 30, 45 kt at low altitude.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TurbulenceIntensity {
+    /// W20 = 15 kt; 10⁻² exceedance above 2000 ft.
+    #[serde(rename = "light")]
+    Light,
+    /// W20 = 30 kt; 10⁻³ exceedance above 2000 ft.
+    #[serde(rename = "moderate")]
+    Moderate,
+    /// W20 = 45 kt; 10⁻⁵ exceedance above 2000 ft.
+    #[serde(rename = "severe")]
+    Severe,
+}
+
+fn default_min_airspeed() -> f64 {
+    1.0
+}
+fn default_min_altitude() -> f64 {
+    3.048
+}
+
+/// `[wind.turbulence]`: continuous turbulence. Give exactly one of `intensity` and `sigma_mps`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbulenceConfig {
+    /// `dryden` or `von-karman`.
+    pub model: TurbulenceModel,
+    /// `light`, `moderate` or `severe`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub intensity: Option<TurbulenceIntensity>,
+    /// σ_w at low altitude (σ_u = σ_v follow the standard's ratio), and σ of all components above 2000 ft.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma_mps: Option<f64>,
+    /// Floor on the airspeed the filters use, so they stay defined in hover.
+    #[serde(default = "default_min_airspeed")]
+    pub min_airspeed_mps: f64,
+    /// Floor on the height above the sea (10 ft, as MIL-HDBK-1797).
+    #[serde(default = "default_min_altitude")]
+    pub min_altitude_m: f64,
+}
+
+fn default_deficit() -> f64 {
+    0.3
+}
+fn default_downwash() -> f64 {
+    0.1
+}
+fn default_decay_heights() -> f64 {
+    2.0
+}
+fn default_height_scale() -> f64 {
+    1.0
+}
+
+/// `[wind.airwake]`: the steady burble behind the hangar, scaled by the wind over the deck.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirwakeConfig {
+    /// Velocity deficit at the deck just aft of the hangar, as a fraction of the wind over the deck.
+    #[serde(default = "default_deficit")]
+    pub deficit_fraction: f64,
+    /// Downwash at the deck just aft of the hangar, as a fraction of the wind over the deck.
+    #[serde(default = "default_downwash")]
+    pub downwash_fraction: f64,
+    /// e-folding distance aft of the hangar, in hangar heights.
+    #[serde(default = "default_decay_heights")]
+    pub decay_length_hangar_heights: f64,
+    /// e-folding height above the deck, in hangar heights.
+    #[serde(default = "default_height_scale")]
+    pub height_scale_hangar_heights: f64,
+}
