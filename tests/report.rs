@@ -333,3 +333,40 @@ fn report_cli_validates_controllers_and_flies_only_those_chosen() {
         assert_eq!((w, h), FIGURE_SIZE_PX, "{f}");
     }
 }
+
+/// A multirotor's report adds `vehicle.png` (attitude desired and flown, tilt, rotor speeds against their limits, gear
+/// load), listed in report.md; its limits are drawn as red dashed lines, and the point-force report has no such file.
+/// The rotor speeds must lie between the limits the figure draws: every logged rotor speed within [ω_min, ω_max] of the
+/// scenario (the motor lag cannot leave them; 1e-9 is rounding).
+#[test]
+fn multirotor_report_adds_the_vehicle_figure() {
+    let dir = scratch("multirotor");
+    let scenario = Scenario::preset("paper-multirotor").unwrap();
+    let rep = report::write_report(&dir, &scenario, &[ControllerKind::SmcDob]).unwrap();
+    let (w, h, rgb) = decode(&dir.join("vehicle.png"));
+    assert_eq!((w, h), (FIGURE_SIZE_PX.0, FIGURE_SIZE_PX.1 * 3 / 2));
+    let ink = fraction(&rgb, |r, g, b| r + g + b < 3 * 235);
+    assert!(ink > 0.03, "only {:.1} % of pixels drawn", 100.0 * ink);
+    assert!(fraction(&rgb, red) > 0.0005, "the limits are not drawn");
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(md.contains("vehicle.png"));
+    let _ = rep;
+    let run = sim::run(&scenario, ControllerKind::SmcDob).unwrap();
+    let m = scenario.uav.multirotor.as_ref().unwrap();
+    let vt = &run.vehicle_telemetry;
+    for i in 1..=m.rotors.len() {
+        let c = vt.index(&format!("rotor_{i}_radps")).unwrap();
+        for row in 0..run.samples.len() {
+            let wv = vt.value(row, c);
+            assert!(
+                wv >= m.min_rotor_speed_radps - 1e-9 && wv <= m.max_rotor_speed_radps + 1e-9,
+                "rotor {i}: {wv} rad/s"
+            );
+        }
+    }
+    let paper = scratch("paper-no-vehicle");
+    report::write_report(&paper, &Scenario::paper(), &[ControllerKind::SmcDob]).unwrap();
+    assert!(!paper.join("vehicle.png").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&paper);
+}
