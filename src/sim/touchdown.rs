@@ -174,45 +174,15 @@ impl Sim {
                     rel.x, rel.y
                 )),
             )
-        } else if sink > limits.max_sink_rate_mps {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s sinking at {sink:.2} m/s relative to it, beyond \
-                     touchdown.max_sink_rate_mps = {} m/s",
-                    limits.max_sink_rate_mps
-                )),
-            )
-        } else if roll.to_degrees().abs() > limits.max_relative_roll_deg {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s rolled {:.1}° relative to it, beyond \
-                     touchdown.max_relative_roll_deg = {}°",
-                    roll.to_degrees(),
-                    limits.max_relative_roll_deg
-                )),
-            )
-        } else if pitch.to_degrees().abs() > limits.max_relative_pitch_deg {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s pitched {:.1}° relative to it, beyond \
-                     touchdown.max_relative_pitch_deg = {}°",
-                    pitch.to_degrees(),
-                    limits.max_relative_pitch_deg
-                )),
-            )
-        } else if tangential.length() > limits.max_drift_speed_mps {
-            (
-                Outcome::HardLanding,
-                Some(format!(
-                    "the gear met the deck at t = {t:.3} s drifting at {:.2} m/s relative to it in its plane, \
-                     beyond touchdown.max_drift_speed_mps = {} m/s",
-                    tangential.length(),
-                    limits.max_drift_speed_mps
-                )),
-            )
+        } else if let Some(why) = outside_envelope(
+            t,
+            sink,
+            roll.to_degrees(),
+            pitch.to_degrees(),
+            tangential.length(),
+            limits,
+        ) {
+            (Outcome::HardLanding, Some(why))
         } else {
             (Outcome::Landed, None)
         };
@@ -312,4 +282,68 @@ impl Default for TouchdownConfig {
             deck_lock_radius_m: default_grid_radius(),
         }
     }
+}
+
+/// The first limit of the touchdown envelope broken at first contact, in words: the sink rate (the gear's limit load),
+/// the roll and pitch relative to the deck, the drift speed in the deck's plane. `None` inside it.
+fn outside_envelope(
+    t: f64,
+    sink_mps: f64,
+    roll_deg: f64,
+    pitch_deg: f64,
+    drift_mps: f64,
+    l: &TouchdownConfig,
+) -> Option<String> {
+    // (value, limit on its magnitude, the words before it, decimals, its unit, words after, key, the limit's unit)
+    let rows = [
+        // a negative sink rate (gear separating from the deck) is inside the limit, as before
+        (
+            sink_mps.max(0.0),
+            l.max_sink_rate_mps,
+            "sinking at",
+            2,
+            " m/s",
+            "",
+            "max_sink_rate_mps",
+            " m/s",
+        ),
+        (
+            roll_deg,
+            l.max_relative_roll_deg,
+            "rolled",
+            1,
+            "°",
+            "",
+            "max_relative_roll_deg",
+            "°",
+        ),
+        (
+            pitch_deg,
+            l.max_relative_pitch_deg,
+            "pitched",
+            1,
+            "°",
+            "",
+            "max_relative_pitch_deg",
+            "°",
+        ),
+        (
+            drift_mps,
+            l.max_drift_speed_mps,
+            "drifting at",
+            2,
+            " m/s",
+            " in its plane",
+            "max_drift_speed_mps",
+            " m/s",
+        ),
+    ];
+    rows.iter()
+        .find(|r| r.0.abs() > r.1)
+        .map(|&(v, limit, words, decimals, unit, after, key, limit_unit)| {
+            format!(
+                "the gear met the deck at t = {t:.3} s {words} {v:.decimals$}{unit} relative to it{after}, beyond \
+                 touchdown.{key} = {limit}{limit_unit}"
+            )
+        })
 }
