@@ -96,13 +96,12 @@ pub struct Run {
 }
 
 impl Run {
-    /// The controller's parameter `name`, if it reported one.
     /// The telemetry blocks of trajectory.csv: the controller's, then the vehicle's.
     pub fn telemetry_blocks(&self) -> [&Telemetry; 2] {
         [&self.telemetry, &self.vehicle_telemetry]
     }
 
-    /// A scalar parameter the controller reported, by name.
+    /// The controller's parameter `name`, if it reported one.
     pub fn parameter(&self, name: &str) -> Option<f64> {
         self.parameters
             .iter()
