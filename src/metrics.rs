@@ -2,6 +2,7 @@
 //! observer's estimation error, and the use of the control force.
 
 use crate::sim::{Outcome, Run, Sample};
+use glam::DVec3;
 use serde::Serialize;
 
 /// A gust's window for metrics runs from its onset to this long after its decay ends (the response lags the gust),
@@ -65,6 +66,24 @@ pub struct Summary {
     pub observer: Option<ObserverSummary>,
     /// Use of the control force over the approach.
     pub control: ControlSummary,
+    /// The navigation's estimation error over the approach; absent with ideal navigation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub navigation: Option<NavigationSummary>,
+}
+
+/// Navigation figures, over the approach (until first contact).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NavigationSummary {
+    /// RMS of ‖p̂ − p‖.
+    pub rms_position_error_m: f64,
+    /// Maximum of ‖p̂ − p‖.
+    pub max_position_error_m: f64,
+    /// Mean normalised estimation error squared of position, velocity and attitude (9 degrees of freedom: a
+    /// consistent filter averages 9).
+    pub nees_mean: f64,
+    /// RMS error of the UAV's position relative to the deck target (estimate against truth) over the last 10 s
+    /// before contact: what the landing is flown on.
+    pub relative_rms_position_error_m: f64,
 }
 
 /// Touchdown figures.
@@ -173,6 +192,47 @@ pub fn approach_samples(run: &Run) -> &[Sample] {
     &run.samples[..n]
 }
 
+/// The navigation figures of a run flown on estimates ([`crate::nav::CHANNELS`] beside the truth).
+fn navigation_summary(run: &Run, approach: &[Sample]) -> Option<NavigationSummary> {
+    let t = &run.navigation_telemetry;
+    let idx = |n: &str| t.index(n);
+    let (px, py, pz) = (
+        idx("est_pos_x_m")?,
+        idx("est_pos_y_m")?,
+        idx("est_pos_z_m")?,
+    );
+    let (dx, dy, dz) = (
+        idx("est_deck_x_m")?,
+        idx("est_deck_y_m")?,
+        idx("est_deck_z_m")?,
+    );
+    let nees = idx("nav_nees")?;
+    let est = |i: usize| DVec3::new(t.value(i, px), t.value(i, py), t.value(i, pz));
+    let err = |(i, s): (usize, &Sample)| (est(i) - s.position_m).length();
+    let finite: Vec<f64> = (0..approach.len())
+        .map(|i| t.value(i, nees))
+        .filter(|v| v.is_finite())
+        .collect();
+    let end_s = approach.last().map_or(0.0, |s| s.t_s);
+    let rel = |(i, s): (usize, &Sample)| {
+        let deck = DVec3::new(t.value(i, dx), t.value(i, dy), t.value(i, dz));
+        ((est(i) - deck) - (s.position_m - s.deck_target_m)).length()
+    };
+    let last: Vec<f64> = approach
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.t_s >= end_s - 10.0)
+        .map(rel)
+        .filter(|v| v.is_finite())
+        .collect();
+    Some(NavigationSummary {
+        rms_position_error_m: rms(approach.iter().enumerate().map(err)),
+        max_position_error_m: max(approach.iter().enumerate().map(err)),
+        nees_mean: finite.iter().sum::<f64>() / finite.len().max(1) as f64,
+        relative_rms_position_error_m: rms(last.into_iter()),
+    })
+}
+
 /// The summary of a run flown with `seed`.
 pub fn summarize(run: &Run, seed: u64) -> Summary {
     let approach = approach_samples(run);
@@ -249,7 +309,9 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
             deck_locked: a.deck_locked,
         }
     });
+    let navigation = navigation_summary(run, approach);
     Summary {
+        navigation,
         outcome: run.outcome,
         reason: run.reason.clone(),
         controller: run.controller.clone(),

@@ -195,15 +195,24 @@ impl Reference {
         )
     }
 
-    /// p_d, v_d, a_d of the centre of mass at time `t` (world frame).
+    /// p_d, v_d, a_d of the centre of mass at time `t` (world frame), following the true deck.
     pub fn at(&self, t: f64) -> RefState {
+        self.at_following(t, || Some(self.ship.state(t).target))
+    }
+
+    /// p_d, v_d, a_d at time `t`, following the deck target `deck()` (asked only while the descent blends into the
+    /// deck's motion; `None`, no deck known, follows its mean motion). The flight computer passes its deck
+    /// estimate; the ship's mean motion (course and speed, the planned rendezvous) is known beforehand.
+    pub fn at_following(&self, t: f64, deck: impl FnOnce() -> Option<Jet3>) -> RefState {
         let (rel, phase) = self.relative(t);
         let mean = self.ship.target_mean(t);
         let mut jet = mean + rel;
         if phase == Phase::Descent {
             let w = smoothstep5(t, self.descent_start_s(), self.blend_s);
-            if w.v > 0.0 {
-                let deck = self.ship.state(t).target - mean;
+            if w.v > 0.0
+                && let Some(target) = deck()
+            {
+                let deck = target - mean;
                 jet = jet + deck.scaled_by(w);
             }
         }

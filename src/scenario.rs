@@ -7,6 +7,8 @@
 //! Units are in the key names (`mass_kg`, `period_s`, `phase_deg`). Frames: the world frame is Earth-fixed, z up, x
 //! along the ship's course; vectors given in the body frame say so (`drag_area_m2` is per body axis).
 
+pub use crate::nav::{NavigationConfig, NavigationKind};
+pub use crate::sensors::SensorsConfig;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -35,13 +37,56 @@ pub const SEA_STATE_5_POINT_FORCE_TOML: &str =
 /// The paper's approach, gusts and ship flown by a 40 kg X8 multirotor (`--preset paper-multirotor`).
 pub const PAPER_MULTIROTOR_TOML: &str = include_str!("../scenarios/paper-multirotor.toml");
 
+/// The IMU and the EKF the navigation presets share (`scenarios/navigation/common.toml`).
+pub const NAVIGATION_COMMON_TOML: &str = include_str!("../scenarios/navigation/common.toml");
+
+/// The navigation presets: `paper-multirotor` with [`NAVIGATION_COMMON_TOML`] and each one's GNSS, ship broadcast
+/// and deck-relative sensor (`scenarios/navigation/NAME.toml`), with what each is for.
+pub const NAVIGATION_PRESETS: [(&str, &str, &str); 3] = [
+    (
+        "paper-rtk",
+        "the multirotor landing flown on its estimates: IMU, RTK GNSS, the ship's broadcast and the EKF",
+        include_str!("../scenarios/navigation/paper-rtk.toml"),
+    ),
+    (
+        "paper-gnss",
+        "the same with standard (metre-class) GNSS on the UAV and the ship, and no deck-relative sensor",
+        include_str!("../scenarios/navigation/paper-gnss.toml"),
+    ),
+    (
+        "paper-vision",
+        "standard GNSS plus a downward camera that finds the deck marker",
+        include_str!("../scenarios/navigation/paper-vision.toml"),
+    ),
+];
+
 /// Names of the built-in presets, in the order `--help` lists them.
 pub const PRESET_NAMES: &[&str] = &[
     "paper",
     "paper-multirotor",
+    "paper-rtk",
+    "paper-gnss",
+    "paper-vision",
     "sea-state-5",
     "sea-state-5-point-force",
 ];
+
+/// The text of navigation preset `i`: its header, `paper-multirotor` renamed, the common part and its own.
+fn navigation_preset(i: usize) -> &'static str {
+    static TEXT: [std::sync::OnceLock<String>; 3] = [const { std::sync::OnceLock::new() }; 3];
+    TEXT[i].get_or_init(|| {
+        let (name, what, own) = NAVIGATION_PRESETS[i];
+        let base = PAPER_MULTIROTOR_TOML.replacen(
+            "name = \"paper-multirotor\"",
+            &format!("name = \"{name}\""),
+            1,
+        );
+        format!(
+            "# {name}: {what}.\n# Composed of scenarios/paper-multirotor.toml, scenarios/navigation/common.toml and \
+             scenarios/navigation/{name}.toml.\n#\n{base}{NAVIGATION_COMMON_TOML}{own}"
+        )
+    })
+}
 
 /// The TOML text of a built-in preset.
 pub fn preset_toml(name: &str) -> Option<&'static str> {
@@ -50,7 +95,10 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
         "paper-multirotor" => Some(PAPER_MULTIROTOR_TOML),
         "sea-state-5" => Some(SEA_STATE_5_TOML),
         "sea-state-5-point-force" => Some(SEA_STATE_5_POINT_FORCE_TOML),
-        _ => None,
+        _ => NAVIGATION_PRESETS
+            .iter()
+            .position(|(n, _, _)| *n == name)
+            .map(navigation_preset),
     }
 }
 
@@ -199,6 +247,12 @@ pub struct Scenario {
     /// Touchdown limits that decide the outcome.
     #[serde(default)]
     pub touchdown: TouchdownConfig,
+    /// The flight computer's sensors (none fitted by default).
+    #[serde(default, skip_serializing_if = "SensorsConfig::is_empty")]
+    pub sensors: SensorsConfig,
+    /// What the controllers and the reference are fed: the truth (`ideal`, the default) or the estimate.
+    #[serde(default, skip_serializing_if = "NavigationConfig::is_default")]
+    pub navigation: NavigationConfig,
     /// How Monte-Carlo campaigns (`shipland batch`) randomise this scenario; ignored by single runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dispersion: Option<DispersionConfig>,
@@ -398,19 +452,20 @@ fn parse_toml<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
 }
 
 /// Collects field errors while walking a scenario.
-struct Checker {
-    errors: Vec<FieldError>,
+/// Collects validation errors with key paths (also used by the sections checked beside their models).
+pub(crate) struct Checker {
+    pub(crate) errors: Vec<FieldError>,
 }
 
 impl Checker {
-    fn push(&mut self, path: &str, value: f64, allowed: &str) {
+    pub(crate) fn push(&mut self, path: &str, value: f64, allowed: &str) {
         self.errors.push(FieldError {
             path: path.to_string(),
             value: fmt_value(value),
             allowed: allowed.to_string(),
         });
     }
-    fn finite(&mut self, path: &str, v: f64) -> bool {
+    pub(crate) fn finite(&mut self, path: &str, v: f64) -> bool {
         if !v.is_finite() {
             self.push(path, v, "a finite number");
             false
@@ -419,7 +474,7 @@ impl Checker {
         }
     }
     /// Whether `v` is finite and in [lo, hi]; records an error if not.
-    fn range(&mut self, path: &str, v: f64, lo: f64, hi: f64) -> bool {
+    pub(crate) fn range(&mut self, path: &str, v: f64, lo: f64, hi: f64) -> bool {
         let ok = v.is_finite() && v >= lo && v <= hi;
         if !ok {
             self.push(
@@ -431,7 +486,7 @@ impl Checker {
         ok
     }
     /// Whether `v` is finite and in (0, hi]; records an error if not.
-    fn positive(&mut self, path: &str, v: f64, hi: f64) -> bool {
+    pub(crate) fn positive(&mut self, path: &str, v: f64, hi: f64) -> bool {
         let ok = v.is_finite() && v > 0.0 && v <= hi;
         if !ok {
             self.push(
@@ -443,7 +498,13 @@ impl Checker {
         ok
     }
     /// Records an error unless `rate_hz` is a whole divisor of `physics_rate_hz` (`why` ends the message).
-    fn divides_physics_rate(&mut self, path: &str, rate_hz: f64, physics_rate_hz: f64, why: &str) {
+    pub(crate) fn divides_physics_rate(
+        &mut self,
+        path: &str,
+        rate_hz: f64,
+        physics_rate_hz: f64,
+        why: &str,
+    ) {
         let ratio = physics_rate_hz / rate_hz;
         if ratio < 1.0 || (ratio - ratio.round()).abs() > 1e-9 {
             let allowed = format!(
@@ -453,17 +514,17 @@ impl Checker {
             self.push(path, rate_hz, &allowed);
         }
     }
-    fn vec3(&mut self, path: &str, v: [f64; 3], lo: f64, hi: f64) {
+    pub(crate) fn vec3(&mut self, path: &str, v: [f64; 3], lo: f64, hi: f64) {
         for (i, x) in v.iter().enumerate() {
             self.range(&format!("{path}[{i}]"), *x, lo, hi);
         }
     }
-    fn vec3_positive(&mut self, path: &str, v: [f64; 3], hi: f64) {
+    pub(crate) fn vec3_positive(&mut self, path: &str, v: [f64; 3], hi: f64) {
         for (i, x) in v.iter().enumerate() {
             self.positive(&format!("{path}[{i}]"), *x, hi);
         }
     }
-    fn axes_positive(&mut self, path: &str, v: Axes3, hi: f64) {
+    pub(crate) fn axes_positive(&mut self, path: &str, v: Axes3, hi: f64) {
         match v {
             Axes3::Same(x) => {
                 self.positive(path, x, hi);
@@ -471,7 +532,7 @@ impl Checker {
             Axes3::PerAxis(a) => self.vec3_positive(path, a, hi),
         }
     }
-    fn axes_nonneg(&mut self, path: &str, v: Axes3, hi: f64) {
+    pub(crate) fn axes_nonneg(&mut self, path: &str, v: Axes3, hi: f64) {
         match v {
             Axes3::Same(x) => {
                 self.range(path, x, 0.0, hi);
@@ -1097,6 +1158,8 @@ impl Scenario {
         }
 
         self.validate_environment(&mut c);
+        self.sensors.check(self.simulation.physics_rate_hz, &mut c);
+        self.navigation.check(&self.sensors, &mut c);
 
         if c.errors.is_empty() {
             Ok(())

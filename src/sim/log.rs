@@ -286,7 +286,7 @@ pub fn column_names() -> impl Iterator<Item = &'static str> {
 impl Sim {
     pub(super) fn record(&mut self, uav: BodyState) {
         let t = self.time_s();
-        let r = self.reference.at(t);
+        let r = self.reference_at(t);
         let st = self.ship.state(t);
         let (yaw, pitch, roll) = uav.world_from_body.to_euler(EulerRot::ZYX);
         let normal = st.world_from_ship * DVec3::Z;
@@ -328,5 +328,9 @@ impl Sim {
         self.telemetry.push(&self.last_telemetry);
         self.vehicle.telemetry(&mut self.vehicle_row);
         self.vehicle_telemetry.push(&self.vehicle_row);
+        if let Some(n) = &self.nav {
+            n.log_row(&uav, &mut self.nav_row);
+            self.nav_telemetry.push(&self.nav_row);
+        }
     }
 }

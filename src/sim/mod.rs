@@ -12,6 +12,7 @@
 //! channels, kept as [`Telemetry`] beside the samples (one row per sample).
 
 use crate::control::{self, ControlInput, ControlOutput, Controller};
+use crate::nav::Navigator;
 use crate::reference::{RefState, Reference};
 use crate::scenario::{ControllerKind, Scenario, VehicleKind};
 use crate::ship::ShipMotion;
@@ -73,6 +74,9 @@ pub struct Run {
     pub telemetry: Telemetry,
     /// The vehicle's telemetry (a multirotor's desired attitude and rotor speeds), one row per sample.
     pub vehicle_telemetry: Telemetry,
+    /// The navigation's estimates and their 3σ beside the truth ([`crate::nav::CHANNELS`]), one row per sample;
+    /// empty with `navigation.kind = "ideal"`.
+    pub navigation_telemetry: Telemetry,
     /// The controller's scalar parameters ([`Controller::parameters`]).
     pub parameters: Vec<(String, f64)>,
     /// First contact, if any.
@@ -96,9 +100,13 @@ pub struct Run {
 }
 
 impl Run {
-    /// The telemetry blocks of trajectory.csv: the controller's, then the vehicle's.
-    pub fn telemetry_blocks(&self) -> [&Telemetry; 2] {
-        [&self.telemetry, &self.vehicle_telemetry]
+    /// The telemetry blocks of trajectory.csv: the controller's, the vehicle's, then the navigation's.
+    pub fn telemetry_blocks(&self) -> [&Telemetry; 3] {
+        [
+            &self.telemetry,
+            &self.vehicle_telemetry,
+            &self.navigation_telemetry,
+        ]
     }
 
     /// The controller's parameter `name`, if it reported one.
@@ -195,6 +203,9 @@ pub struct Sim {
     last_telemetry: Vec<f64>,
     vehicle_row: Vec<f64>,
     vehicle_telemetry: Telemetry,
+    nav: Option<Navigator>,
+    nav_row: Vec<f64>,
+    nav_telemetry: Telemetry,
     applied_sum_n: DVec3,
     applied_count: u32,
     last_ref: RefState,
@@ -357,6 +368,12 @@ impl Sim {
         let capacity =
             ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
         let stop_at_s = s.simulation.end_time_s;
+        let nav = Navigator::new(&s, &uav0);
+        let nav_channels: Vec<String> = if nav.is_some() {
+            crate::nav::CHANNELS.iter().map(|c| c.to_string()).collect()
+        } else {
+            Vec::new()
+        };
         let mut sim = Sim {
             params,
             ship,
@@ -382,6 +399,9 @@ impl Sim {
             telemetry: Telemetry::new(channels, capacity),
             vehicle_row: vec![0.0; vehicle_channels.len()],
             vehicle_telemetry: Telemetry::new(vehicle_channels, capacity),
+            nav,
+            nav_row: vec![0.0; nav_channels.len()],
+            nav_telemetry: Telemetry::new(nav_channels, capacity),
             touchdown: None,
             touchdown_gear_deck_m: DVec3::ZERO,
             outcome: None,
@@ -484,7 +504,7 @@ impl Sim {
             };
             self.applied_sum_n = DVec3::ZERO;
             self.applied_count = 0;
-            self.last_ref = self.reference.at(t);
+            self.last_ref = self.reference_at(t);
             if self.mode == Mode::Approach {
                 let err = (uav.position_m - self.last_ref.jet.p).length();
                 // written so that a NaN error counts as diverged
@@ -500,11 +520,18 @@ impl Sim {
             }
             match self.mode {
                 Mode::Approach => {
+                    let (position_m, velocity_mps) = match &self.nav {
+                        Some(n) => {
+                            let e = n.estimate();
+                            (e.position_m, e.velocity_mps)
+                        }
+                        None => (uav.position_m, uav.velocity_mps),
+                    };
                     self.last_control = self.controller.update(
                         &ControlInput {
                             t_s: t,
-                            position_m: uav.position_m,
-                            velocity_mps: uav.velocity_mps,
+                            position_m,
+                            velocity_mps,
                             reference: self.last_ref.jet,
                             applied_force_n: applied_mean,
                         },
@@ -536,8 +563,21 @@ impl Sim {
             density_kgpm3: self.scenario.simulation.air_density_kgpm3,
             deck: now_ship.map(|st| self.deck_under(&st)),
         };
+        if let Some(n) = &self.nav {
+            let e = n.estimate();
+            self.vehicle
+                .sense_attitude(e.world_from_body, e.angvel_body_radps);
+        }
         let out = self.vehicle.step(&uav, &air);
-        self.applied_sum_n += out.measured_propulsion_n;
+        self.applied_sum_n += match &self.nav {
+            // the propulsion measured in the body frame (rotor speeds), turned by the attitude the flight computer
+            // believes
+            Some(n) => {
+                n.estimate().world_from_body
+                    * (uav.world_from_body.inverse() * out.measured_propulsion_n)
+            }
+            None => out.measured_propulsion_n,
+        };
         self.applied_count += 1;
         self.last_wind_mps = wind;
         self.last_drag_n = out.aero_n;
@@ -581,6 +621,9 @@ impl Sim {
                 "the UAV's state is not finite".to_string(),
             );
             return;
+        }
+        if let Some(n) = &mut self.nav {
+            n.on_step(self.step, t, &now, &self.ship);
         }
         // the sea: any part below the surface
         let lowest = self
@@ -793,7 +836,24 @@ impl Sim {
             samples: self.samples,
             telemetry: self.telemetry,
             vehicle_telemetry: self.vehicle_telemetry,
+            navigation_telemetry: self.nav_telemetry,
         }
+    }
+
+    /// The reference at `t` as the flight computer computes it: following its deck estimate, or the true deck
+    /// with ideal navigation.
+    pub(crate) fn reference_at(&self, t: f64) -> RefState {
+        match &self.nav {
+            Some(n) => self
+                .reference
+                .at_following(t, || n.deck(t).map(|d| d.target)),
+            None => self.reference.at(t),
+        }
+    }
+
+    /// The navigation, if the scenario flies with estimates.
+    pub fn navigator(&self) -> Option<&Navigator> {
+        self.nav.as_ref()
     }
 }
 

@@ -110,6 +110,9 @@ pub trait VehicleModel: Send {
     fn thrust_n(&self) -> f64 {
         self.propulsion_n().length()
     }
+    /// Gives the onboard loops the flight computer's attitude estimate and body rates for the next step (called
+    /// every step when the scenario flies with estimates; without, the loops read the true body state).
+    fn sense_attitude(&mut self, _world_from_body: DQuat, _angvel_body_radps: DVec3) {}
     /// Names (with units) of the vehicle's own telemetry channels, logged as extra CSV columns; asked once.
     fn channels(&self) -> Vec<String> {
         Vec::new()

@@ -55,6 +55,7 @@ pub struct Multirotor {
     world_from_desired: DMat3,
     last: VehicleStep,
     thrust_n: f64,
+    sensed: Option<(DMat3, DVec3)>,
 }
 
 impl Multirotor {
@@ -105,6 +106,7 @@ impl Multirotor {
             world_from_desired: DMat3::from_rotation_z(heading_rad),
             last: VehicleStep::default(),
             thrust_n: weight_n,
+            sensed: None,
             coeffs,
         })
     }
@@ -177,6 +179,10 @@ impl VehicleModel for Multirotor {
         self.force_cmd_n = force_cmd_n;
     }
 
+    fn sense_attitude(&mut self, world_from_body: DQuat, angvel_body_radps: DVec3) {
+        self.sensed = Some((DMat3::from_quat(world_from_body), angvel_body_radps));
+    }
+
     fn touch_down(&mut self) -> DVec3 {
         self.touched_down = true;
         DVec3::Z * self.touchdown_thrust_n
@@ -199,9 +205,11 @@ impl VehicleModel for Multirotor {
         let (thrust_cmd, moment_cmd) = if self.touched_down {
             (self.touchdown_thrust_n, DVec3::ZERO)
         } else {
+            // the attitude loop flies on the flight computer's attitude and rates where it has them
+            let (r_loop, omega_loop) = self.sensed.unwrap_or((r, omega_body));
             let c = self
                 .attitude
-                .command(self.force_cmd_n, self.heading_rad, r, omega_body);
+                .command(self.force_cmd_n, self.heading_rad, r_loop, omega_loop);
             self.world_from_desired = c.world_from_desired;
             (c.thrust_n, c.moment_body_nm)
         };

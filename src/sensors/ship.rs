@@ -1,0 +1,207 @@
+//! The ship's broadcast over the datalink: the deck target's position and velocity (from the ship's GNSS and motion
+//! reference unit, MRU), the deck's roll, pitch and heave and their rates, at `rate_hz` (10–50 Hz).
+//!
+//! Errors: the position has white noise of σ `position_sigma_m` plus a wander of σ `bias_sigma_m` (first-order
+//! Gauss–Markov, time constant `bias_time_constant_s`: a standard GNSS on the ship); velocity, attitude, heave and
+//! the rates have white noise (an MRU's typical figures are the defaults: 0.02° roll and pitch, 5 cm heave).
+//! Packets are lost with probability `packet_loss`, and arrive `latency_s` after the time they are valid at.
+
+use super::{check_latency, check_probability, check_rate, check_sigmas, gauss_markov};
+use crate::rng::Rng;
+use crate::scenario::Checker;
+use crate::ship::ShipMotion;
+use glam::DVec3;
+use serde::{Deserialize, Serialize};
+
+fn d_pos() -> [f64; 3] {
+    [0.02, 0.02, 0.03]
+}
+fn d_vel() -> [f64; 3] {
+    [0.02, 0.02, 0.02]
+}
+fn d_att() -> f64 {
+    0.02
+}
+fn d_rate() -> f64 {
+    0.05
+}
+fn d_heave() -> f64 {
+    0.05
+}
+fn d_tau() -> f64 {
+    120.0
+}
+
+/// `[sensors.ship]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShipBroadcastConfig {
+    /// Message rate (10–50 Hz; a whole divisor of the physics rate).
+    pub rate_hz: f64,
+    /// σ of the deck target position's white noise per world axis.
+    #[serde(default = "d_pos")]
+    pub position_sigma_m: [f64; 3],
+    /// σ of the position's slowly wandering error per axis (the ship's GNSS).
+    #[serde(default)]
+    pub bias_sigma_m: [f64; 3],
+    /// Time constant of the wandering error.
+    #[serde(default = "d_tau")]
+    pub bias_time_constant_s: f64,
+    /// σ of the deck target velocity's white noise per axis.
+    #[serde(default = "d_vel")]
+    pub velocity_sigma_mps: [f64; 3],
+    /// σ of the roll and pitch.
+    #[serde(default = "d_att")]
+    pub attitude_sigma_deg: f64,
+    /// σ of the roll and pitch rates.
+    #[serde(default = "d_rate")]
+    pub attitude_rate_sigma_degps: f64,
+    /// σ of the heave (and, per second, of the heave rate).
+    #[serde(default = "d_heave")]
+    pub heave_sigma_m: f64,
+    /// From the time a message is valid at to its arrival.
+    #[serde(default)]
+    pub latency_s: f64,
+    /// Probability that a message is lost.
+    #[serde(default)]
+    pub packet_loss: f64,
+}
+
+impl ShipBroadcastConfig {
+    pub(crate) fn check(&self, path: &str, physics_rate_hz: f64, c: &mut Checker) {
+        check_rate(
+            c,
+            &format!("{path}.rate_hz"),
+            self.rate_hz,
+            10.0,
+            50.0,
+            physics_rate_hz,
+        );
+        check_sigmas(
+            c,
+            &format!("{path}.position_sigma_m"),
+            &self.position_sigma_m,
+        );
+        check_sigmas(c, &format!("{path}.bias_sigma_m"), &self.bias_sigma_m);
+        c.positive(
+            &format!("{path}.bias_time_constant_s"),
+            self.bias_time_constant_s,
+            1e6,
+        );
+        check_sigmas(
+            c,
+            &format!("{path}.velocity_sigma_mps"),
+            &self.velocity_sigma_mps,
+        );
+        for (k, v) in [
+            ("attitude_sigma_deg", self.attitude_sigma_deg),
+            ("attitude_rate_sigma_degps", self.attitude_rate_sigma_degps),
+            ("heave_sigma_m", self.heave_sigma_m),
+        ] {
+            check_sigmas(c, &format!("{path}.{k}"), &[v]);
+        }
+        check_latency(c, &format!("{path}.latency_s"), self.latency_s);
+        check_probability(c, &format!("{path}.packet_loss"), self.packet_loss);
+    }
+}
+
+/// One message of the broadcast.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShipMessage {
+    /// The time it is valid at.
+    pub t_s: f64,
+    /// Deck target position (world frame).
+    pub target_position_m: DVec3,
+    /// Deck target velocity (world frame).
+    pub target_velocity_mps: DVec3,
+    /// Deck roll (positive starboard down) and its rate.
+    pub roll_deg: f64,
+    /// Roll rate.
+    pub roll_rate_degps: f64,
+    /// Deck pitch (positive bow down).
+    pub pitch_deg: f64,
+    /// Pitch rate.
+    pub pitch_rate_degps: f64,
+    /// Heave of the ship's reference point.
+    pub heave_m: f64,
+    /// Heave rate.
+    pub heave_rate_mps: f64,
+    /// The position's white σ per axis (as broadcast; its wander is the estimator's to model).
+    pub position_sigma_m: DVec3,
+    /// The velocity's σ per axis.
+    pub velocity_sigma_mps: DVec3,
+}
+
+/// The ship's transmitter.
+#[derive(Debug, Clone)]
+pub struct ShipBroadcast {
+    config: ShipBroadcastConfig,
+    rng: Rng,
+    period_s: f64,
+    bias_m: DVec3,
+    /// Latency of its messages.
+    pub latency_s: f64,
+}
+
+impl ShipBroadcast {
+    /// A transmitter of `config` drawing from `rng`.
+    pub fn new(config: &ShipBroadcastConfig, mut rng: Rng) -> ShipBroadcast {
+        let b = DVec3::from_array(config.bias_sigma_m);
+        let bias_m = DVec3::new(rng.normal(), rng.normal(), rng.normal()) * b;
+        ShipBroadcast {
+            period_s: 1.0 / config.rate_hz,
+            latency_s: config.latency_s,
+            config: config.clone(),
+            rng,
+            bias_m,
+        }
+    }
+
+    /// The σ of the target position's total error per axis (white and wander).
+    pub fn total_position_sigma_m(&self) -> DVec3 {
+        let p = DVec3::from_array(self.config.position_sigma_m);
+        let b = DVec3::from_array(self.config.bias_sigma_m);
+        (p * p + b * b).powf(0.5)
+    }
+
+    /// The message valid at `t_s`, or `None` when the packet is lost (the draws are made either way).
+    pub fn sample(&mut self, t_s: f64, ship: &ShipMotion) -> Option<ShipMessage> {
+        let c = &self.config;
+        let r = &mut self.rng;
+        let np = DVec3::new(r.normal(), r.normal(), r.normal());
+        let nv = DVec3::new(r.normal(), r.normal(), r.normal());
+        let nb = DVec3::new(r.normal(), r.normal(), r.normal());
+        let n: [f64; 6] = std::array::from_fn(|_| r.normal());
+        let lost = r.uniform() < c.packet_loss;
+        let b = self.bias_m;
+        for i in 0..3 {
+            self.bias_m[i] = gauss_markov(
+                b[i],
+                c.bias_sigma_m[i],
+                c.bias_time_constant_s,
+                self.period_s,
+                nb[i],
+            );
+        }
+        if lost {
+            return None;
+        }
+        let st = ship.state(t_s);
+        let (heave, pitch, roll) = ship.hpr(t_s);
+        let sp = DVec3::from_array(c.position_sigma_m);
+        let sv = DVec3::from_array(c.velocity_sigma_mps);
+        Some(ShipMessage {
+            t_s,
+            target_position_m: st.target.p + b + np * sp,
+            target_velocity_mps: st.target.v + nv * sv,
+            roll_deg: roll.v.to_degrees() + n[0] * c.attitude_sigma_deg,
+            roll_rate_degps: roll.d.to_degrees() + n[1] * c.attitude_rate_sigma_degps,
+            pitch_deg: pitch.v.to_degrees() + n[2] * c.attitude_sigma_deg,
+            pitch_rate_degps: pitch.d.to_degrees() + n[3] * c.attitude_rate_sigma_degps,
+            heave_m: heave.v + n[4] * c.heave_sigma_m,
+            heave_rate_mps: heave.d + n[5] * c.heave_sigma_m,
+            position_sigma_m: sp,
+            velocity_sigma_mps: sv,
+        })
+    }
+}

@@ -1,0 +1,291 @@
+//! Navigation against theory: the IMU's Allan deviation against its noise densities (IEEE Std 952), the EKF's
+//! consistency against the χ² distribution of its NEES (Bar-Shalom, Li & Kirubarajan 2001, §5.4), latency
+//! compensation, convergence with noise-free sensors, vision dropouts, and the refusals of bad sensor sections.
+
+use glam::{DQuat, DVec3};
+use shipland::nav::NavigationKind;
+use shipland::rng::Rng;
+use shipland::scenario::{ControllerKind, Scenario};
+use shipland::sensors::{Imu, ImuConfig};
+use shipland::sim::{self, Outcome, Run};
+
+fn preset(name: &str) -> Scenario {
+    Scenario::preset(name).unwrap()
+}
+
+/// The navigation channel `name` of a run, per sample.
+fn channel(run: &Run, name: &str) -> Vec<f64> {
+    let t = &run.navigation_telemetry;
+    let i = t.index(name).unwrap_or_else(|| panic!("no channel {name}"));
+    (0..t.rows()).map(|r| t.value(r, i)).collect()
+}
+
+/// Overlapping Allan variance of the rate record `y` (sample period `dt_s`) at cluster size `m` samples.
+fn allan_variance(y: &[f64], dt_s: f64, m: usize) -> f64 {
+    let mut theta = Vec::with_capacity(y.len() + 1);
+    theta.push(0.0);
+    for v in y {
+        theta.push(theta.last().unwrap() + v * dt_s);
+    }
+    let tau = m as f64 * dt_s;
+    let n = theta.len() - 2 * m;
+    let s: f64 = (0..n)
+        .map(|k| {
+            let d = theta[k + 2 * m] - 2.0 * theta[k + m] + theta[k];
+            d * d
+        })
+        .sum();
+    s / (2.0 * tau * tau * n as f64)
+}
+
+#[test]
+fn a_static_imu_record_has_the_allan_deviation_of_its_densities() {
+    // densities chosen so both regimes are clear: white noise dominates below τ = √3 N/K ≈ 17 s, the random walk
+    // above
+    let c = ImuConfig {
+        rate_hz: 200.0,
+        accel_noise_density_mps2_per_sqrt_hz: 2.0e-3,
+        accel_bias_random_walk_mps3_per_sqrt_hz: 2.0e-4,
+        accel_initial_bias_sigma_mps2: 0.05,
+        gyro_noise_density_radps_per_sqrt_hz: 1.0e-4,
+        gyro_bias_random_walk_radps2_per_sqrt_hz: 1.0e-5,
+        gyro_initial_bias_sigma_radps: 1e-3,
+    };
+    let mut imu = Imu::new(&c, Rng::derive(7, 1), 9.80665);
+    imu.start(DVec3::ZERO, DQuat::IDENTITY);
+    let dt = 1.0 / c.rate_hz;
+    let n = (8000.0 * c.rate_hz) as usize; // 8000 s at rest
+    let mut acc = [
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    ];
+    let mut gyr = [
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    ];
+    for k in 1..=n {
+        let s = imu.sample(k as f64 * dt, DVec3::ZERO, DQuat::IDENTITY);
+        for i in 0..3 {
+            acc[i].push(s.specific_force_body_mps2[i]);
+            gyr[i].push(s.angvel_body_radps[i]);
+        }
+    }
+    // IEEE Std 952 Annex C: σ²(τ) = N²/τ + K² τ/3 for white noise plus a random walk
+    let theory = |nd: f64, k: f64, tau: f64| (nd * nd / tau + k * k * tau / 3.0).sqrt();
+    for (name, rec, nd, k) in [
+        (
+            "accel",
+            &acc,
+            c.accel_noise_density_mps2_per_sqrt_hz,
+            c.accel_bias_random_walk_mps3_per_sqrt_hz,
+        ),
+        (
+            "gyro",
+            &gyr,
+            c.gyro_noise_density_radps_per_sqrt_hz,
+            c.gyro_bias_random_walk_radps2_per_sqrt_hz,
+        ),
+    ] {
+        // the three axes' variances averaged (independent records); tolerances from the estimate's own scatter:
+        // at τ = 0.1 s the overlapping estimator has ~10⁵ degrees of freedom per axis (σ error < 1 %), so 4 % is
+        // several σ; at τ = 400 s the random walk leaves ~3 × 15 degrees of freedom (σ error ≈ 11 %), so 35 %
+        // holds at 3σ while a density wrong by a factor 2 is caught
+        for (tau, tol) in [(0.1, 0.04), (1.0, 0.05), (400.0, 0.35)] {
+            let m = (tau / dt) as usize;
+            let avar = (0..3).map(|i| allan_variance(&rec[i], dt, m)).sum::<f64>() / 3.0;
+            let got = avar.sqrt();
+            let want = theory(nd, k, tau);
+            assert!(
+                (got / want - 1.0).abs() < tol,
+                "{name}: Allan deviation at τ = {tau} s is {got:.3e}, theory {want:.3e}"
+            );
+        }
+    }
+}
+
+/// The χ² quantile `p` with `k` degrees of freedom (Wilson–Hilferty; within 0.1 % for k > 100).
+fn chi2_quantile(p: f64, k: f64) -> f64 {
+    // z for the two quantiles used here
+    let z = if p > 0.5 { 1.959964 } else { -1.959964 };
+    let h = 2.0 / (9.0 * k);
+    k * (1.0 - h + z * h.sqrt()).powi(3)
+}
+
+#[test]
+fn the_ekf_is_consistent_over_fifty_seeded_runs() {
+    const RUNS: usize = 50;
+    const DOF: f64 = 9.0; // position, velocity, attitude
+    let mut s = preset("paper-rtk");
+    // the filter has no state for the receiver's slowly wandering error, so the check is of the model it assumes:
+    // white GNSS noise (the wander is the σ-sized error the presets add on top)
+    let g = s.sensors.gnss.as_mut().unwrap();
+    g.bias_sigma_m = Some([0.0; 3]);
+    g.dropout_probability = 0.0;
+    let times: Vec<f64> = (2..30).map(|t| t as f64).collect();
+    let mut sums = vec![0.0; times.len()];
+    for seed in 1..=RUNS as u64 {
+        let mut si = s.clone();
+        si.simulation.seed = seed;
+        // the glide slope through both gusts, before any contact
+        let mut flight = sim::Sim::new(&si, ControllerKind::SmcDob).unwrap();
+        while flight.time_s() < 30.0 {
+            flight.step();
+        }
+        let run = flight.into_run();
+        let nees = channel(&run, "nav_nees");
+        for (j, t) in times.iter().enumerate() {
+            let i = run.samples.iter().position(|x| x.t_s >= *t - 1e-9).unwrap();
+            sums[j] += nees[i];
+        }
+    }
+    // at each time the runs' mean NEES is χ²(N n)/N; its two-sided 95 % interval
+    let k = RUNS as f64 * DOF;
+    let (lo, hi) = (
+        chi2_quantile(0.025, k) / RUNS as f64,
+        chi2_quantile(0.975, k) / RUNS as f64,
+    );
+    let means: Vec<f64> = sums.iter().map(|s| s / RUNS as f64).collect();
+    let grand = means.iter().sum::<f64>() / means.len() as f64;
+    let inside = means.iter().filter(|m| (lo..=hi).contains(*m)).count();
+    assert!(
+        (lo..=hi).contains(&grand),
+        "mean NEES {grand:.2} outside its 95 % interval [{lo:.2}, {hi:.2}] (means over time: {means:.2?})"
+    );
+    // 95 % expected inside; 80 % allows the times' correlation while an overconfident filter (NEES ×2) fails all
+    assert!(
+        inside * 5 >= means.len() * 4,
+        "only {inside} of {} times inside [{lo:.2}, {hi:.2}]: {means:.2?}",
+        means.len()
+    );
+}
+
+/// paper-rtk with noise-free sensors (σ 0.1 mm, no IMU noise, no losses), GNSS latency `latency_s`.
+fn noise_free(latency_s: f64) -> Scenario {
+    let mut s = preset("paper-rtk");
+    let i = s.sensors.imu.as_mut().unwrap();
+    i.accel_noise_density_mps2_per_sqrt_hz = 0.0;
+    i.accel_bias_random_walk_mps3_per_sqrt_hz = 0.0;
+    i.gyro_noise_density_radps_per_sqrt_hz = 0.0;
+    i.gyro_bias_random_walk_radps2_per_sqrt_hz = 0.0;
+    i.accel_initial_bias_sigma_mps2 = 0.0;
+    i.gyro_initial_bias_sigma_radps = 0.0;
+    let g = s.sensors.gnss.as_mut().unwrap();
+    g.position_sigma_m = Some([1e-4; 3]);
+    g.bias_sigma_m = Some([0.0; 3]);
+    g.velocity_sigma_mps = Some([1e-4; 3]);
+    g.dropout_probability = 0.0;
+    g.latency_s = latency_s;
+    let b = s.sensors.ship.as_mut().unwrap();
+    b.position_sigma_m = [1e-4; 3];
+    b.velocity_sigma_mps = [1e-4; 3];
+    b.packet_loss = 0.0;
+    b.latency_s = 0.0;
+    s
+}
+
+#[test]
+fn gnss_latency_is_compensated() {
+    let mut a = noise_free(0.0);
+    let mut b = noise_free(0.2);
+    for s in [&mut a, &mut b] {
+        s.navigation.initial_position_sigma_m = 1e-4;
+        s.navigation.initial_velocity_sigma_mps = 1e-4;
+        s.navigation.initial_attitude_sigma_deg = 1e-3;
+    }
+    let ra = sim::run(&a, ControllerKind::SmcDob).unwrap();
+    let rb = sim::run(&b, ControllerKind::SmcDob).unwrap();
+    assert_eq!(ra.outcome, Outcome::Landed);
+    assert_eq!(rb.outcome, Outcome::Landed);
+    // before contact: a fix fused as if current would be 0.2 s × 34 m/s = 6.8 m off on the glide slope
+    let before = |r: &Run| r.samples.iter().take_while(|x| !x.touchdown_mode).count();
+    let n = before(&ra).min(before(&rb));
+    let worst = (0..n)
+        .map(|i| (ra.samples[i].position_m - rb.samples[i].position_m).length())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.01, "tracks differ by up to {worst:.4} m");
+}
+
+#[test]
+fn with_noise_free_sensors_the_filter_converges_to_the_truth() {
+    let s = noise_free(0.1); // the initial error is the preset's: 0.5 m, 0.1 m/s, 0.5°
+    let run = sim::run(&s, ControllerKind::SmcDob).unwrap();
+    let (ex, ey, ez) = (
+        channel(&run, "est_pos_x_m"),
+        channel(&run, "est_pos_y_m"),
+        channel(&run, "est_pos_z_m"),
+    );
+    let (er, ep) = (
+        channel(&run, "est_roll_deg"),
+        channel(&run, "est_pitch_deg"),
+    );
+    let first = (ex[0] - run.samples[0].position_m.x).abs();
+    assert!(first > 0.05, "the start's error is drawn: {first}");
+    for (i, x) in run
+        .samples
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| x.t_s > 10.0 && !x.touchdown_mode)
+    {
+        let d = (DVec3::new(ex[i], ey[i], ez[i]) - x.position_m).length();
+        // σ 0.1 mm fixes at 10 Hz and an exact strapdown leave tenths of a millimetre
+        assert!(d < 2e-3, "t = {}: position error {d} m", x.t_s);
+        let dr = (er[i] - x.attitude_deg.x)
+            .abs()
+            .max((ep[i] - x.attitude_deg.y).abs());
+        assert!(dr < 0.05, "t = {}: roll/pitch error {dr}°", x.t_s);
+    }
+}
+
+#[test]
+fn vision_dropouts_leave_the_deck_estimate_and_the_landing_intact() {
+    let mut s = preset("paper-vision");
+    s.sensors.vision.as_mut().unwrap().dropout_probability = 0.9;
+    let run = sim::run(&s, ControllerKind::SmcDob).unwrap();
+    assert_eq!(run.outcome, Outcome::Landed, "{:?}", run.reason);
+    let e = run.touchdown.unwrap().position_error_m;
+    // nine frames in ten lost still leaves 2.5 fixes a second over the last ten seconds: the deck in the UAV's
+    // frame stays known to centimetres, against the metre of standard GNSS
+    assert!(e < 0.3, "touchdown error {e} m");
+}
+
+#[test]
+fn bad_sensor_sections_are_refused_with_their_key_paths() {
+    let mut s = preset("paper-rtk");
+    s.sensors.imu.as_mut().unwrap().rate_hz = 300.0; // 500 / 300 is not whole
+    s.sensors.gnss.as_mut().unwrap().position_sigma_m = Some([0.01, -0.01, 0.02]);
+    s.sensors.ship.as_mut().unwrap().latency_s = 1.0;
+    let e = s.validate().unwrap_err();
+    let paths: Vec<&str> = e.iter().map(|e| e.path.as_str()).collect();
+    for p in [
+        "sensors.imu.rate_hz",
+        "sensors.gnss.position_sigma_m[1]",
+        "sensors.ship.latency_s",
+    ] {
+        assert!(paths.contains(&p), "{p} not among {paths:?}");
+    }
+    let msg = e
+        .iter()
+        .map(|e| e.to_string())
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(msg.contains("whole divisor"), "{msg}");
+    let mut s = preset("paper-rtk");
+    s.sensors.gnss = None;
+    s.sensors.ship = None;
+    let e = s.validate().unwrap_err();
+    let m = e
+        .iter()
+        .find(|e| e.path == "navigation.kind")
+        .expect("navigation.kind refused");
+    assert!(
+        m.allowed.contains("sensors.gnss") && m.allowed.contains("sensors.ship"),
+        "{}",
+        m.allowed
+    );
+    // ideal navigation needs no sensors, and the paper preset has none
+    let p = preset("paper");
+    assert_eq!(p.navigation.kind, NavigationKind::Ideal);
+    assert!(p.sensors.is_empty());
+}
