@@ -28,6 +28,8 @@ pub mod envplot;
 pub mod jet;
 pub mod metrics;
 pub mod output;
+pub mod overrides;
+pub mod provenance;
 pub mod psd;
 pub mod reference;
 #[cfg(feature = "render")]

@@ -43,6 +43,10 @@ pub fn gust_windows(gusts: &[crate::wind::OneMinusCosineGust]) -> Vec<GustWindow
 /// `summary.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
+    /// The layout's version ([`crate::provenance::SCHEMA_VERSION`]).
+    pub schema_version: u32,
+    /// The program's version ([`crate::provenance::SHIPLAND_VERSION`]).
+    pub shipland_version: String,
     /// `landed`, `hard_landing`, `missed_deck`, `crashed`, `diverged` or `timeout`.
     pub outcome: Outcome,
     /// Why, in words, when the outcome needs one.
@@ -250,6 +254,8 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
         }
     });
     Summary {
+        schema_version: crate::provenance::SCHEMA_VERSION,
+        shipland_version: crate::provenance::SHIPLAND_VERSION.to_string(),
         outcome: run.outcome,
         reason: run.reason.clone(),
         controller: run.controller.clone(),

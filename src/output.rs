@@ -39,6 +39,26 @@ pub fn stderr_line(text: &str) {
     let _ = e.flush();
 }
 
+/// Whether progress output (bars, `N/M done` lines, notes) is silenced: `--quiet`.
+static QUIET: AtomicBool = AtomicBool::new(false);
+
+/// Silences (or restores) progress output for the whole process.
+pub fn set_quiet(quiet: bool) {
+    QUIET.store(quiet, Ordering::Relaxed);
+}
+
+/// Whether progress output is silenced.
+pub fn quiet() -> bool {
+    QUIET.load(Ordering::Relaxed)
+}
+
+/// A progress line on standard error, unless [`quiet`].
+pub fn progress_line(text: &str) {
+    if !quiet() {
+        stderr_line(text);
+    }
+}
+
 /// Paths removed if the program is stopped by a signal (SIGINT, SIGTERM, SIGHUP) before they are complete.
 static ON_SIGNAL_REMOVE: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 /// Set once the signal cleanup has begun: no temporary file is renamed into place after it.

@@ -327,6 +327,70 @@ pub fn video_internal_size(width: u32, height: u32, format: VideoFormat) -> (u32
     }
 }
 
+/// The video's progress on standard error (unless `--quiet`): a bar with the frames and the ETA on a terminal,
+/// else a line at every tenth of the frames.
+struct VideoProgress {
+    frames: u64,
+    bar: Option<indicatif::ProgressBar>,
+    next_line: u64,
+}
+
+impl VideoProgress {
+    fn new(frames: u64) -> VideoProgress {
+        use std::io::IsTerminal;
+        let shown = !output::quiet();
+        let bar = (shown && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(frames);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "video {elapsed_precise} [{bar:40}] {pos}/{len} frames ({per_sec}, eta {eta})",
+                )
+                .expect("a valid template")
+                .progress_chars("=> "),
+            );
+            b
+        });
+        VideoProgress {
+            frames,
+            next_line: if shown && bar.is_none() {
+                (frames / 10).max(1)
+            } else {
+                u64::MAX
+            },
+            bar,
+        }
+    }
+
+    fn frame_done(&mut self, done: u64, elapsed_s: f64) {
+        if let Some(b) = &self.bar {
+            b.set_position(done);
+        } else if done >= self.next_line {
+            self.next_line = done + (self.frames / 10).max(1);
+            output::stderr_line(&video_progress_line(done, self.frames, elapsed_s));
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// `video: frame 120/600 (20 %), 4.0 s, ETA 16 s`: the ETA from the mean time per frame so far.
+pub fn video_progress_line(done: u64, frames: u64, elapsed_s: f64) -> String {
+    let left = frames.saturating_sub(done);
+    let eta = if done > 0 {
+        elapsed_s / done as f64 * left as f64
+    } else {
+        f64::NAN
+    };
+    format!(
+        "video: frame {done}/{frames} ({:.0} %), {elapsed_s:.1} s, ETA {eta:.0} s",
+        100.0 * done as f64 / frames.max(1) as f64
+    )
+}
+
 /// The landing at `fps`, real time, from t = 0 to the end of the run. Returns the path, frames, wall time, length.
 #[allow(clippy::too_many_arguments)]
 fn render_video(
@@ -343,12 +407,15 @@ fn render_video(
     let frames = (scene.end_s * fps as f64).ceil() as u64 + 1;
     let mut writer = VideoWriter::start(dir, format, w, h, out_size, fps)?;
     let t0 = Instant::now();
+    let mut progress = VideoProgress::new(frames);
     for i in 0..frames {
         let t = (i as f64 / fps as f64).min(scene.end_s);
         let mut buf = writer.buffer();
         cap.frame(gpu, scene, &scene.snapshot(t), opts, &mut buf)?;
         writer.push(buf)?;
+        progress.frame_done(i + 1, t0.elapsed().as_secs_f64());
     }
+    progress.finish();
     let path = writer.finish()?;
     Ok((
         path,
