@@ -8,6 +8,7 @@
 
 pub mod campaign;
 pub mod plot;
+pub mod sweep;
 
 use crate::metrics;
 use crate::rng::Rng;

@@ -1,0 +1,593 @@
+//! `shipland sweep`: a campaign at every point of a grid of scenario overrides (`--grid controller.kd=2.0,4.0`),
+//! every point flown with the same campaign seed (so the same per-run seeds and dispersion draws: the points differ
+//! only by the swept values), on one rayon pool.
+//!
+//! Files: `sweep.csv` (one row per grid point: the values, the success rate with its Wilson 95 % interval, touchdown
+//! error and maximum tracking error percentiles), `heatmap.png` for a two-parameter grid (success rate, first
+//! parameter down, second across), and per point `point-NNN/` with its `runs.csv`, `aggregate.json` and realised
+//! `scenario.toml`. Byte-identical at any thread count: each run depends only on its point, the seed and its id, and
+//! the rows are gathered in order.
+
+use super::{Aggregate, RunRow, aggregate, fly_run, rows_csv};
+use crate::output::{self, OutDir, OutputError};
+use crate::overrides::{Override, OverrideError, scenario_with_overrides};
+use crate::scenario::{ControllerKind, Scenario, ScenarioError};
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The most grid points one sweep may have.
+pub const MAX_POINTS: usize = 10_000;
+
+/// The heatmap's file name.
+pub const HEATMAP: &str = "heatmap.png";
+
+/// Why a sweep could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A `--grid` could not be read.
+    #[error("--grid {text}: {message}")]
+    Grid {
+        /// The `--grid` as given.
+        text: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A grid point's scenario is not valid.
+    #[error("grid point {point} ({values}): {source}")]
+    Point {
+        /// The point's index.
+        point: usize,
+        /// Its values, `key=value` joined by spaces.
+        values: String,
+        /// Why.
+        source: ScenarioError,
+    },
+    /// The request is not valid.
+    #[error("{0}")]
+    Invalid(String),
+    /// Writing failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// One swept parameter: its key path and values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// The key path, as given.
+    pub key: String,
+    /// The values' TOML texts, as given.
+    pub values: Vec<String>,
+    /// One override per value.
+    pub sets: Vec<Override>,
+}
+
+/// Splits `text` at the commas outside brackets, braces and quotes (`[0.0, 1.0],[2.0, 3.0]` is two values).
+fn split_values(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let (mut depth, mut quoted, mut cur) = (0i32, false, String::new());
+    for c in text.chars() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' | '{' if !quoted => depth += 1,
+            ']' | '}' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 0 => {
+                out.push(std::mem::take(&mut cur).trim().to_string());
+                continue;
+            }
+            _ => {}
+        }
+        cur.push(c);
+    }
+    out.push(cur.trim().to_string());
+    out
+}
+
+impl Axis {
+    /// Parses `KEY.PATH=V1,V2,...`.
+    pub fn parse(text: &str) -> Result<Axis, SweepError> {
+        let err = |message: String| SweepError::Grid {
+            text: text.to_string(),
+            message,
+        };
+        let Some((key, values)) = text.split_once('=') else {
+            return Err(err(
+                "expected KEY.PATH=V1,V2,..., such as controller.kd=2.0,4.0".into(),
+            ));
+        };
+        let key = key.trim().to_string();
+        let values = split_values(values);
+        if values.iter().any(String::is_empty) {
+            return Err(err(
+                "an empty value (values are separated by single commas)".into(),
+            ));
+        }
+        let mut seen = std::collections::HashSet::new();
+        if let Some(dup) = values.iter().find(|v| !seen.insert(v.as_str())) {
+            return Err(err(format!("the value {dup} is given twice")));
+        }
+        let sets = values
+            .iter()
+            .map(|v| Override::parse(&format!("{key}={v}")))
+            .collect::<Result<Vec<_>, OverrideError>>()
+            .map_err(|e| err(e.message))?;
+        Ok(Axis { key, values, sets })
+    }
+}
+
+/// What to sweep.
+pub struct Options<'a> {
+    /// The base scenario's TOML text.
+    pub base_toml: &'a str,
+    /// Where it came from (a file or `preset NAME`), for messages.
+    pub origin: &'a str,
+    /// `--set` overrides applied before the grid's.
+    pub sets: &'a [Override],
+    /// `--seed`, replacing the scenario's seed at every point.
+    pub seed: Option<u64>,
+    /// The parameters, first outermost.
+    pub axes: &'a [Axis],
+    /// The controller (default: each point's scenario's).
+    pub controller: Option<ControllerKind>,
+    /// Runs per point.
+    pub runs: usize,
+    /// Worker threads.
+    pub threads: usize,
+    /// The result folder.
+    pub out: &'a Path,
+    /// Progress on stderr.
+    pub progress: bool,
+}
+
+/// One grid point's result.
+#[derive(Debug, Clone)]
+pub struct Point {
+    /// Index in the grid (first axis outermost).
+    pub index: usize,
+    /// The value index on each axis.
+    pub at: Vec<usize>,
+    /// Its realised base scenario (before the dispersion's draws).
+    pub scenario: Scenario,
+    /// The controller flown.
+    pub controller: ControllerKind,
+    /// Its rows, sorted by id.
+    pub rows: Vec<RunRow>,
+    /// Their aggregate.
+    pub aggregate: Aggregate,
+}
+
+/// The value indices of every grid point, first axis outermost.
+pub fn grid_points(sizes: &[usize]) -> Vec<Vec<usize>> {
+    let mut out = vec![Vec::new()];
+    for &n in sizes {
+        out = out
+            .into_iter()
+            .flat_map(|p| {
+                (0..n).map(move |i| {
+                    let mut q = p.clone();
+                    q.push(i);
+                    q
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+/// The scenarios of every grid point, validated (before anything is flown or written).
+pub fn point_scenarios(opts: &Options) -> Result<Vec<(Vec<usize>, Scenario)>, SweepError> {
+    if opts.axes.is_empty() {
+        return Err(SweepError::Invalid(
+            "a sweep needs at least one --grid KEY=V1,V2,...".into(),
+        ));
+    }
+    let mut keys = std::collections::HashSet::new();
+    if let Some(a) = opts.axes.iter().find(|a| !keys.insert(a.key.as_str())) {
+        return Err(SweepError::Invalid(format!(
+            "--grid {}: the key is swept twice",
+            a.key
+        )));
+    }
+    let sizes: Vec<usize> = opts.axes.iter().map(|a| a.values.len()).collect();
+    let n = sizes.iter().try_fold(1usize, |acc, &s| acc.checked_mul(s));
+    match n {
+        Some(n) if n <= MAX_POINTS => {}
+        _ => {
+            return Err(SweepError::Invalid(format!(
+                "the grid has {} points: at most {MAX_POINTS}",
+                sizes
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join(" x ")
+            )));
+        }
+    }
+    grid_points(&sizes)
+        .into_iter()
+        .enumerate()
+        .map(|(index, at)| {
+            let mut sets = opts.sets.to_vec();
+            sets.extend(at.iter().zip(opts.axes).map(|(&i, a)| a.sets[i].clone()));
+            let mut s =
+                scenario_with_overrides(opts.base_toml, opts.origin, &sets).map_err(|source| {
+                    SweepError::Point {
+                        point: index,
+                        values: point_label(opts.axes, &at),
+                        source,
+                    }
+                })?;
+            if let Some(seed) = opts.seed {
+                s.simulation.seed = seed;
+            }
+            super::check_dispersion(&s).map_err(|e| {
+                SweepError::Invalid(format!(
+                    "grid point {index} ({}): {e}",
+                    point_label(opts.axes, &at)
+                ))
+            })?;
+            Ok((at, s))
+        })
+        .collect()
+}
+
+/// `key=value` of each axis at a point, joined by spaces.
+fn point_label(axes: &[Axis], at: &[usize]) -> String {
+    axes.iter()
+        .zip(at)
+        .map(|(a, &i)| format!("{}={}", a.key, a.values[i]))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// Flies every grid point's campaign and writes the result folder (which must not hold another result; the caller
+/// checks). Returns the points in grid order.
+pub fn run(opts: &Options) -> Result<Vec<Point>, SweepError> {
+    if opts.runs == 0 || opts.runs > super::MAX_RUNS {
+        return Err(SweepError::Invalid(format!(
+            "--runs {}: must be in 1 to {}",
+            opts.runs,
+            super::MAX_RUNS
+        )));
+    }
+    if opts.threads == 0 {
+        return Err(SweepError::Invalid(
+            "--threads 0: must be at least 1".into(),
+        ));
+    }
+    let scenarios = point_scenarios(opts)?;
+    let total = scenarios.len() * opts.runs;
+    if total > super::MAX_RUNS {
+        return Err(SweepError::Invalid(format!(
+            "{} points x --runs {} = {total} landings: at most {} in one sweep",
+            scenarios.len(),
+            opts.runs,
+            super::MAX_RUNS
+        )));
+    }
+    let dir = OutDir::create(opts.out)?;
+    let threads = opts
+        .threads
+        .min(super::campaign::max_threads())
+        .min(total.max(1));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| SweepError::Invalid(format!("cannot start {threads} worker threads: {e}")))?;
+    let kinds: Vec<ControllerKind> = scenarios
+        .iter()
+        .map(|(_, s)| opts.controller.unwrap_or(s.controller.kind))
+        .collect();
+    let done = AtomicUsize::new(0);
+    let step = (total / 20).max(1);
+    let rows: Vec<RunRow> = pool.install(|| {
+        (0..total)
+            .into_par_iter()
+            .map(|job| {
+                let (p, id) = (job / opts.runs, job % opts.runs);
+                let s = &scenarios[p].1;
+                let row = fly_run(s, kinds[p], s.simulation.seed, id);
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if opts.progress && (n.is_multiple_of(step) || n == total) {
+                    output::stderr_line(&format!("{n}/{total} landings done"));
+                }
+                row
+            })
+            .collect()
+    });
+    let mut points = Vec::with_capacity(scenarios.len());
+    for (index, ((at, scenario), rows)) in scenarios
+        .into_iter()
+        .zip(rows.chunks(opts.runs))
+        .enumerate()
+    {
+        let controller = kinds[index];
+        let aggregate = aggregate(rows, scenario.simulation.seed, controller.name());
+        points.push(Point {
+            index,
+            at,
+            scenario,
+            controller,
+            rows: rows.to_vec(),
+            aggregate,
+        });
+    }
+    for p in &points {
+        let sub = opts.out.join(format!("point-{:03}", p.index));
+        output::prepare_dir(&sub)?;
+        let gusts = p.scenario.wind.gusts.len();
+        output::write_atomic(&sub.join("runs.csv"), rows_csv(&p.rows, gusts).as_bytes())?;
+        let mut json =
+            serde_json::to_string_pretty(&p.aggregate).expect("an aggregate always serialises");
+        json.push('\n');
+        output::write_atomic(&sub.join("aggregate.json"), json.as_bytes())?;
+        output::write_atomic(
+            &sub.join(crate::provenance::SCENARIO_FILE),
+            crate::provenance::scenario_toml(&p.scenario).as_bytes(),
+        )?;
+    }
+    output::write_atomic(
+        &opts.out.join("sweep.csv"),
+        sweep_csv(opts.axes, &points).as_bytes(),
+    )?;
+    if opts.axes.len() == 2 {
+        heatmap_png(&opts.out.join(HEATMAP), opts.axes, &points)?;
+    }
+    dir.keep();
+    Ok(points)
+}
+
+/// The columns of `sweep.csv` after the swept keys.
+pub const SWEEP_COLUMNS: &[&str] = &[
+    "controller",
+    "runs",
+    "landed",
+    "success_rate",
+    "success_rate_ci95_lo",
+    "success_rate_ci95_hi",
+    "touchdown_error_p50_m",
+    "touchdown_error_p95_m",
+    "touchdown_error_p99_m",
+    "max_tracking_error_p50_m",
+    "max_tracking_error_p95_m",
+    "max_tracking_error_p99_m",
+];
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// `sweep.csv`: a header (`point`, the swept keys, [`SWEEP_COLUMNS`]) and one row per grid point. Numbers are written
+/// with the shortest digits that read back exactly; a percentile over no touchdowns is empty.
+pub fn sweep_csv(axes: &[Axis], points: &[Point]) -> String {
+    let mut out = String::from("point");
+    for a in axes {
+        out.push(',');
+        out.push_str(&csv_field(&a.key));
+    }
+    for c in SWEEP_COLUMNS {
+        out.push(',');
+        out.push_str(c);
+    }
+    out.push('\n');
+    for p in points {
+        let a = &p.aggregate;
+        let _ = write!(out, "{}", p.index);
+        for (axis, &i) in axes.iter().zip(&p.at) {
+            let _ = write!(out, ",{}", csv_field(&axis.values[i]));
+        }
+        let landed = a.counts.get("landed").copied().unwrap_or(0);
+        let _ = write!(
+            out,
+            ",{},{},{landed},{},{},{}",
+            p.controller.name(),
+            a.runs,
+            a.success_rate,
+            a.success_rate_ci95[0],
+            a.success_rate_ci95[1]
+        );
+        for s in [&a.touchdown_error_m, &a.max_tracking_error_m] {
+            match s {
+                Some(s) => {
+                    let _ = write!(out, ",{},{},{}", s.p50, s.p95, s.p99);
+                }
+                None => out.push_str(",,,"),
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// A colour from red (0) through yellow to green (1).
+fn rate_color(v: f64) -> plotters::style::RGBColor {
+    let v = v.clamp(0.0, 1.0);
+    let lerp = |a: f64, b: f64, t: f64| (a + (b - a) * t).round() as u8;
+    if v < 0.5 {
+        let t = v / 0.5;
+        plotters::style::RGBColor(
+            lerp(215.0, 250.0, t),
+            lerp(48.0, 220.0, t),
+            lerp(39.0, 90.0, t),
+        )
+    } else {
+        let t = (v - 0.5) / 0.5;
+        plotters::style::RGBColor(
+            lerp(250.0, 26.0, t),
+            lerp(220.0, 150.0, t),
+            lerp(90.0, 65.0, t),
+        )
+    }
+}
+
+/// `heatmap.png` of a two-parameter sweep: one cell per grid point, coloured by its success rate and labelled with
+/// the rate, its Wilson interval and the touchdown error's p95.
+pub fn heatmap_png(path: &Path, axes: &[Axis], points: &[Point]) -> Result<(), OutputError> {
+    use crate::report::plots::{draw_err, font, render_png};
+    use plotters::prelude::*;
+    let what = HEATMAP;
+    let (rows, cols) = (axes[0].values.len(), axes[1].values.len());
+    let png = render_png(what, (1200, 900), |root| {
+        let e = draw_err(what);
+        let controller = points.first().map_or("", |p| p.controller.name());
+        let runs = points.first().map_or(0, |p| p.aggregate.runs);
+        let area = root
+            .titled(
+                &format!("Success rate per grid point ({controller}, {runs} runs each)"),
+                font(26),
+            )
+            .map_err(&e)?;
+        let mut chart = ChartBuilder::on(&area)
+            .margin(20)
+            .x_label_area_size(70)
+            .y_label_area_size(110)
+            .build_cartesian_2d(0.0..cols as f64, 0.0..rows as f64)
+            .map_err(&e)?;
+        let xs = axes[1].values.clone();
+        let ys = axes[0].values.clone();
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(cols * 2 + 1)
+            .y_labels(rows * 2 + 1)
+            .x_label_formatter(&|v| {
+                let i = v - 0.5;
+                if (i - i.round()).abs() < 1e-9 && i >= 0.0 {
+                    xs.get(i.round() as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .y_label_formatter(&|v| {
+                let i = v - 0.5;
+                if (i - i.round()).abs() < 1e-9 && i >= 0.0 {
+                    ys.get(i.round() as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .x_desc(axes[1].key.as_str())
+            .y_desc(axes[0].key.as_str())
+            .label_style(font(20))
+            .axis_desc_style(font(22))
+            .draw()
+            .map_err(&e)?;
+        for p in points {
+            let (r, c) = (p.at[0] as f64, p.at[1] as f64);
+            let a = &p.aggregate;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(c, r), (c + 1.0, r + 1.0)],
+                    rate_color(a.success_rate).filled(),
+                )))
+                .map_err(&e)?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(c, r), (c + 1.0, r + 1.0)],
+                    WHITE.stroke_width(2),
+                )))
+                .map_err(&e)?;
+            let lines = [
+                format!("{:.1} % landed", 100.0 * a.success_rate),
+                format!(
+                    "95 % CI {:.1} to {:.1} %",
+                    100.0 * a.success_rate_ci95[0],
+                    100.0 * a.success_rate_ci95[1]
+                ),
+                a.touchdown_error_m
+                    .as_ref()
+                    .map_or("no touchdown".into(), |t| {
+                        format!("touchdown p95 {:.3} m", t.p95)
+                    }),
+            ];
+            for (k, line) in lines.iter().enumerate() {
+                let style =
+                    font(if k == 0 { 24 } else { 18 }).pos(plotters::style::text_anchor::Pos::new(
+                        plotters::style::text_anchor::HPos::Center,
+                        plotters::style::text_anchor::VPos::Center,
+                    ));
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        line.clone(),
+                        (c + 0.5, r + 0.62 - 0.12 * k as f64),
+                        style,
+                    )))
+                    .map_err(&e)?;
+            }
+        }
+        Ok(())
+    })
+    .map_err(|e| OutputError::File {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e.to_string()),
+    })?;
+    output::write_atomic(path, &png)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Values split at top-level commas only, so vectors and tables can be swept.
+    #[test]
+    fn grid_values_split_outside_brackets() {
+        assert_eq!(split_values("2.0,4.0"), ["2.0", "4.0"]);
+        assert_eq!(
+            split_values("[0.0, 1.0],[2.0, 3.0]"),
+            ["[0.0, 1.0]", "[2.0, 3.0]"]
+        );
+        assert_eq!(split_values("\"a,b\",c"), ["\"a,b\"", "c"]);
+        let a = Axis::parse("controller.kd=2.0,4.0").unwrap();
+        assert_eq!(a.values, ["2.0", "4.0"]);
+        assert!(Axis::parse("controller.kd").is_err());
+        assert!(Axis::parse("controller.kd=2.0,,4.0").is_err());
+        assert!(Axis::parse("controller.kd=2.0,2.0").is_err());
+    }
+
+    /// The grid is the Cartesian product with the first axis outermost.
+    #[test]
+    fn grid_points_are_the_product_first_axis_outermost() {
+        assert_eq!(
+            grid_points(&[2, 3]),
+            vec![
+                vec![0, 0],
+                vec![0, 1],
+                vec![0, 2],
+                vec![1, 0],
+                vec![1, 1],
+                vec![1, 2]
+            ]
+        );
+        assert_eq!(grid_points(&[3]).len(), 3);
+    }
+
+    /// A grid value that makes an invalid scenario is refused before anything is flown, naming the point and key.
+    #[test]
+    fn an_invalid_grid_point_is_refused_up_front() {
+        let axes = [Axis::parse("uav.mass_kg=40.0,-1.0").unwrap()];
+        let out = std::env::temp_dir().join(format!("shipland-sweep-bad-{}", std::process::id()));
+        let opts = Options {
+            base_toml: crate::scenario::PAPER_TOML,
+            origin: "preset paper",
+            sets: &[],
+            seed: None,
+            axes: &axes,
+            controller: None,
+            runs: 1,
+            threads: 1,
+            out: &out,
+            progress: false,
+        };
+        let e = run(&opts).unwrap_err().to_string();
+        assert!(
+            e.contains("grid point 1") && e.contains("uav.mass_kg"),
+            "{e}"
+        );
+        assert!(!out.exists());
+    }
+}
