@@ -26,6 +26,7 @@ pub mod batch;
 pub mod control;
 pub mod envplot;
 pub mod jet;
+pub mod mcap_log;
 pub mod metrics;
 pub mod output;
 pub mod overrides;

@@ -2,8 +2,8 @@
 //! velocity error, sliding surface against its ultimate bound, the touchdown, and the control force.
 
 use super::plots::{
-    self, Area, BLACK, BLUE, GREEN, GREY, Legend, Marker, ORANGE, PURPLE, Panel, PlotError, RED,
-    Series, TimeSeriesFigure, Window, draw_err, draw_panel, font, render_png, titled,
+    self, BLACK, BLUE, GREEN, GREY, Legend, Marker, ORANGE, PURPLE, Panel, PlotError, RED, Series,
+    TimeSeriesFigure, Window, draw_err, draw_panel, font, render_png, titled,
 };
 use super::{ControllerRun, FIGURE_FILES, FIGURE_SIZE_PX, UubCheck};
 use crate::metrics::approach_samples;
@@ -11,6 +11,7 @@ use crate::scenario::Scenario;
 use crate::ship::{ShipMotion, ShipPartKind};
 use crate::sim::Sample;
 use glam::DVec3;
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// The colours of the built-in controllers, by name; any other is drawn in one of [`OTHER_COLORS`].
@@ -49,36 +50,105 @@ pub fn render_all(
     runs: &[ControllerRun],
     uub: &[UubCheck],
 ) -> Result<Vec<(String, Vec<u8>)>, PlotError> {
+    render_all_as(scenario, runs, uub, FigureFormat::Png)
+}
+
+/// Renders all seven figures (and the multirotor's) in `format`: `(file name, bytes)` in [`FIGURE_FILES`] order, each
+/// name with the format's extension.
+pub fn render_all_as(
+    scenario: &Scenario,
+    runs: &[ControllerRun],
+    uub: &[UubCheck],
+    format: FigureFormat,
+) -> Result<Vec<(String, Vec<u8>)>, PlotError> {
     if runs.is_empty() {
         return Err(PlotError::Empty("report".into()));
     }
+    // one drawing function, run on the backend of the format
+    macro_rules! render {
+        ($name:expr, $size:expr, |$a:ident| $body:expr) => {
+            match format {
+                FigureFormat::Png => render_png($name, $size, |$a| $body)?,
+                FigureFormat::Svg => plots::render_svg($name, $size, |$a| $body)?.into_bytes(),
+            }
+        };
+    }
+    let series = |name: &str, fig: &TimeSeriesFigure| -> Result<Vec<u8>, PlotError> {
+        Ok(render!(name, fig.size_px, |a| plots::draw_time_series(
+            name, a, fig
+        )))
+    };
     let mut out = Vec::with_capacity(FIGURE_FILES.len());
     for name in FIGURE_FILES {
-        let png = match name {
-            "trajectory_3d.png" => render_png(name, FIGURE_SIZE_PX, |a| {
-                trajectory_3d(name, a, scenario, runs)
-            })?,
-            "tracking_error.png" => plots::time_series_png(name, &tracking_error(runs))?,
-            "disturbance_estimate.png" => {
-                plots::time_series_png(name, &disturbance_estimate(runs))?
-            }
-            "velocity_error.png" => plots::time_series_png(name, &velocity_error(runs))?,
-            "sliding_surface.png" => plots::time_series_png(name, &sliding_surface(runs, uub))?,
-            "touchdown.png" => {
-                render_png(name, FIGURE_SIZE_PX, |a| touchdown(name, a, scenario, runs))?
-            }
-            "control_force.png" => plots::time_series_png(name, &control_force(scenario, runs))?,
+        let file = format.file_name(name);
+        let bytes = match name {
+            "trajectory_3d.png" => render!(&file, FIGURE_SIZE_PX, |a| trajectory_3d(
+                &file, a, scenario, runs
+            )),
+            "tracking_error.png" => series(&file, &tracking_error(runs))?,
+            "disturbance_estimate.png" => series(&file, &disturbance_estimate(runs))?,
+            "velocity_error.png" => series(&file, &velocity_error(runs))?,
+            "sliding_surface.png" => series(&file, &sliding_surface(runs, uub))?,
+            "touchdown.png" => render!(&file, FIGURE_SIZE_PX, |a| touchdown(
+                &file, a, scenario, runs
+            )),
+            "control_force.png" => series(&file, &control_force(scenario, runs))?,
             _ => unreachable!("every figure file has a renderer"),
         };
-        out.push((name.to_string(), png));
+        out.push((file, bytes));
     }
     if let Some(fig) = vehicle(scenario, runs) {
-        out.push((
-            VEHICLE_FIGURE.to_string(),
-            plots::time_series_png(VEHICLE_FIGURE, &fig)?,
-        ));
+        let file = format.file_name(VEHICLE_FIGURE);
+        let bytes = series(&file, &fig)?;
+        out.push((file, bytes));
     }
     Ok(out)
+}
+
+/// The file format of the report's figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FigureFormat {
+    /// PNG (plotters' bitmap backend, anti-aliased text in the embedded font).
+    #[default]
+    Png,
+    /// SVG (plotters' SVG backend): lines as paths, text as `<text>` elements.
+    Svg,
+}
+
+impl FigureFormat {
+    /// The formats' names, for `--format`.
+    pub const NAMES: [&str; 2] = ["png", "svg"];
+
+    /// The format of a name (`png`, `svg`).
+    pub fn from_name(name: &str) -> Option<FigureFormat> {
+        match name {
+            "png" => Some(FigureFormat::Png),
+            "svg" => Some(FigureFormat::Svg),
+            _ => None,
+        }
+    }
+
+    /// The file extension.
+    pub fn ext(self) -> &'static str {
+        match self {
+            FigureFormat::Png => "png",
+            FigureFormat::Svg => "svg",
+        }
+    }
+
+    /// A figure's file name (given with `.png`) in this format.
+    pub fn file_name(self, png_name: &str) -> String {
+        let stem = png_name.strip_suffix(".png").unwrap_or(png_name);
+        format!("{stem}.{}", self.ext())
+    }
+
+    /// The MIME type of the figures.
+    pub fn mime(self) -> &'static str {
+        match self {
+            FigureFormat::Png => "image/png",
+            FigureFormat::Svg => "image/svg+xml",
+        }
+    }
 }
 
 /// The file of the multirotor's figure (attitude, tilt, rotor speeds, gear load), drawn for multirotor runs only.
@@ -516,19 +586,27 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
                 .collect(),
         ));
     }
-    let lambda = uub.first().map_or(0.0, |u| u.lambda_min_kd_per_s);
-    let mass = uub.first().map_or(0.0, |u| u.mass_kg);
     TimeSeriesFigure {
-        title: format!(
-            "Sliding surface s = e_v + K_p e_p against its ultimate bound δ/(m λ_min(K_d)), m = {mass:.0} kg, \
-             λ_min(K_d) = {lambda:.1} 1/s, from t = 0.5 s"
-        ),
+        title: sliding_surface_title(uub),
         x_range: Some((0.0, approach_end_s(runs))),
         panels,
         windows: gust_windows(runs),
         markers: itp_marker(runs),
         size_px: FIGURE_SIZE_PX,
         ..TimeSeriesFigure::default()
+    }
+}
+
+/// The sliding-surface figure's title: the bound's mass and λ_min(K_d) when a sliding-mode run gave them; for pid
+/// alone (no UUB check) no bound is claimed, so none of its numbers are written (they would read "m = 0 kg").
+pub fn sliding_surface_title(uub: &[UubCheck]) -> String {
+    match uub.first() {
+        Some(u) => format!(
+            "Sliding surface s = e_v + K_p e_p against its ultimate bound δ/(m λ_min(K_d)), m = {:.0} kg, \
+             λ_min(K_d) = {:.1} 1/s, from t = 0.5 s",
+            u.mass_kg, u.lambda_min_kd_per_s
+        ),
+        None => "The PID's surface-like signal ‖e_v + K e_p‖ (no sliding-mode run, so no ultimate bound)".into(),
     }
 }
 
@@ -698,9 +776,9 @@ impl Range3 {
 
 /// One 3D panel: nominal, flown paths, start point, target star, ship edges.
 #[allow(clippy::too_many_arguments)]
-fn path_panel(
+fn path_panel<DB: DrawingBackend>(
     what: &str,
-    area: &Area,
+    area: &DrawingArea<DB, Shift>,
     caption: &str,
     nominal: &[DVec3],
     paths: &[(&str, Vec<DVec3>)],
@@ -845,9 +923,9 @@ fn touchdown_time(runs: &[ControllerRun]) -> f64 {
 }
 
 /// `trajectory_3d.png`: the whole approach (world frame) and the ITP in the ship's mean frame.
-fn trajectory_3d(
+fn trajectory_3d<DB: DrawingBackend>(
     what: &str,
-    root: &Area,
+    root: &DrawingArea<DB, Shift>,
     scenario: &Scenario,
     runs: &[ControllerRun],
 ) -> Result<(), PlotError> {
@@ -931,9 +1009,9 @@ fn trajectory_3d(
 }
 
 /// `touchdown.png`: gear height, deck heave, relative sink rate over the last seconds, and the top view of the deck.
-fn touchdown(
+fn touchdown<DB: DrawingBackend>(
     what: &str,
-    root: &Area,
+    root: &DrawingArea<DB, Shift>,
     scenario: &Scenario,
     runs: &[ControllerRun],
 ) -> Result<(), PlotError> {
@@ -1071,9 +1149,9 @@ fn touchdown(
 }
 
 /// Top view of the flight deck in the deck frame (origin at the target), with the gear's track and touchdown points.
-fn deck_top_view(
+fn deck_top_view<DB: DrawingBackend>(
     what: &str,
-    area: &Area,
+    area: &DrawingArea<DB, Shift>,
     scenario: &Scenario,
     ship: &ShipMotion,
     runs: &[ControllerRun],

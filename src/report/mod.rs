@@ -797,7 +797,14 @@ pub fn to_html(title: &str, blocks: &[Block], images: &[(String, Vec<u8>)]) -> S
                 let src = images
                     .iter()
                     .find(|(f, _)| f == file)
-                    .map(|(_, png)| format!("data:image/png;base64,{}", base64(png)))
+                    .map(|(f, bytes)| {
+                        let mime = if f.ends_with(".svg") {
+                            "image/svg+xml"
+                        } else {
+                            "image/png"
+                        };
+                        format!("data:{mime};base64,{}", base64(bytes))
+                    })
                     .unwrap_or_else(|| html_escape(file));
                 let _ = writeln!(
                     out,
@@ -830,13 +837,28 @@ pub fn write_report(
     scenario: &Scenario,
     kinds: &[ControllerKind],
 ) -> Result<Report, ReportError> {
+    write_report_as(dir, scenario, kinds, figures::FigureFormat::Png)
+}
+
+/// [`write_report`] with the figures in `format` (`report.md` and `report.html` refer to them by their names).
+pub fn write_report_as(
+    dir: &Path,
+    scenario: &Scenario,
+    kinds: &[ControllerKind],
+    format: figures::FigureFormat,
+) -> Result<Report, ReportError> {
     if kinds.is_empty() {
         return Err(ReportError::NoControllers);
     }
     let runs = fly_all(scenario, kinds)?;
     let uub: Vec<UubCheck> = runs.iter().filter_map(|r| uub_check(scenario, r)).collect();
-    let images = figures::render_all(scenario, &runs, &uub)?;
-    let blocks = report_blocks(scenario, &runs, &uub);
+    let images = figures::render_all_as(scenario, &runs, &uub, format)?;
+    let mut blocks = report_blocks(scenario, &runs, &uub);
+    for b in &mut blocks {
+        if let Block::Figure(file, _) = b {
+            *file = format.file_name(file);
+        }
+    }
     let md = to_markdown(&blocks);
     let html = to_html(
         &format!("shipland report: {}", scenario.name),

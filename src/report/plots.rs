@@ -337,6 +337,32 @@ pub fn render_png(
     encode_png(what, w, h, &rgb)
 }
 
+/// A drawing area of the SVG backend.
+pub type SvgArea<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// Renders a picture of `size_px` drawn by `draw` (on a white background) as SVG, with text as `<text>` elements in
+/// the embedded font's family (so an editor can restyle it).
+pub fn render_svg(
+    what: &str,
+    size_px: (u32, u32),
+    draw: impl FnOnce(&SvgArea) -> Result<(), PlotError>,
+) -> Result<String, PlotError> {
+    register_font()?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size_px).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(what))?;
+        draw(&root)?;
+        root.present().map_err(draw_err(what))?;
+    }
+    Ok(svg)
+}
+
+/// The SVG text of a time-series figure.
+pub fn time_series_svg(what: &str, fig: &TimeSeriesFigure) -> Result<String, PlotError> {
+    render_svg(what, fig.size_px, |root| draw_time_series(what, root, fig))
+}
+
 /// Encodes 8-bit RGB pixels as PNG.
 pub fn encode_png(what: &str, w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, PlotError> {
     let enc_err = |e: png::EncodingError| PlotError::Encode {
@@ -358,9 +384,9 @@ pub fn encode_png(what: &str, w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, Plo
 
 /// Draws one time-series panel into `area`: shaded windows, markers, the series, a legend. The x axis is captioned
 /// only when `x_label` is given (the bottom panel of a stack).
-pub fn draw_panel(
+pub fn draw_panel<DB: DrawingBackend>(
     what: &str,
-    area: &Area,
+    area: &DrawingArea<DB, Shift>,
     panel: &Panel,
     x_range: (f64, f64),
     windows: &[Window],
@@ -536,7 +562,11 @@ pub fn decimate(
 }
 
 /// Draws a figure's title and returns the area under it.
-pub fn titled<'a>(what: &str, area: &Area<'a>, title: &str) -> Result<Area<'a>, PlotError> {
+pub fn titled<DB: DrawingBackend>(
+    what: &str,
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, PlotError> {
     if title.is_empty() {
         return Ok(area.clone());
     }
@@ -544,7 +574,11 @@ pub fn titled<'a>(what: &str, area: &Area<'a>, title: &str) -> Result<Area<'a>, 
 }
 
 /// Draws the panels of `fig` stacked in `area`.
-pub fn draw_time_series(what: &str, area: &Area, fig: &TimeSeriesFigure) -> Result<(), PlotError> {
+pub fn draw_time_series<DB: DrawingBackend>(
+    what: &str,
+    area: &DrawingArea<DB, Shift>,
+    fig: &TimeSeriesFigure,
+) -> Result<(), PlotError> {
     if fig.panels.is_empty() {
         return Err(PlotError::Empty(what.to_string()));
     }
