@@ -1,9 +1,12 @@
-//! The `shipland` command line: `run`, `compare`, `bench`, `preset`, `env-plots`.
+//! The `shipland` command line: `run`, `compare`, `bench`, `batch`, `sweep`, `report`, `render`, `view`, `preset`,
+//! `env-plots`.
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
 use shipland::metrics::{self, Summary};
 use shipland::output;
+use shipland::overrides::Override;
+use shipland::provenance::{self, Manifest};
 use shipland::scenario::{ControllerKind, PRESET_NAMES, Scenario};
 use shipland::sim;
 use std::path::PathBuf;
@@ -44,8 +47,21 @@ fn stdout_result(r: std::io::Result<()>) {
     about = "Simulate, control and show a UAV landing on a moving ship deck in severe wind gusts"
 )]
 struct Cli {
+    /// No progress output (bars, `N/M done` lines, notes) and no summary lines; errors are still printed.
+    #[arg(long, short, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
+}
+
+/// The `--help` text after the options: the built-in presets and controllers.
+fn after_help() -> String {
+    format!(
+        "Presets (--preset NAME; `shipland preset NAME` prints one): {}\nControllers (--controller NAME): {}\n\
+         Exit status: 0 done, 2 bad input or a failure, 3 not landed (with --require-landed), 130 interrupted.",
+        PRESET_NAMES.join(", "),
+        ControllerKind::ALL.map(|k| k.name()).join(", ")
+    )
 }
 
 #[derive(Args, Clone)]
@@ -59,6 +75,10 @@ struct ScenarioArgs {
     /// Override the scenario's seed.
     #[arg(long)]
     seed: Option<u64>,
+    /// Change one value of the scenario, as a TOML value at a key path (repeatable), checked like the file:
+    /// `--set 'wind.gusts[0].peak_mps=[0.0, 12.0, -4.0]'`, `--set controller.kd=3.0`.
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+    set: Vec<String>,
 }
 
 impl ScenarioArgs {
@@ -71,12 +91,47 @@ impl ScenarioArgs {
         }
     }
 
+    /// The scenario's TOML text and its origin for messages (`FILE` or `preset NAME (scenarios/NAME.toml)`).
+    fn text(&self) -> Result<(String, String)> {
+        match (&self.preset, &self.scenario) {
+            (_, Some(path)) => {
+                let text = std::fs::read_to_string(path).map_err(|source| {
+                    shipland::scenario::ScenarioError::Io {
+                        path: path.clone(),
+                        source,
+                    }
+                })?;
+                Ok((text, path.display().to_string()))
+            }
+            (name, None) => {
+                let name = name.as_deref().unwrap_or("paper");
+                let text = shipland::scenario::preset_toml(name).ok_or_else(|| {
+                    shipland::scenario::ScenarioError::UnknownPreset {
+                        name: name.to_string(),
+                    }
+                })?;
+                Ok((
+                    text.to_string(),
+                    format!("preset {name} (scenarios/{name}.toml)"),
+                ))
+            }
+        }
+    }
+
+    /// The `--set` overrides, parsed.
+    fn overrides(&self) -> Result<Vec<Override>> {
+        Ok(self
+            .set
+            .iter()
+            .map(|t| Override::parse(t))
+            .collect::<Result<Vec<_>, _>>()?)
+    }
+
+    /// The scenario with its `--set` overrides and `--seed`, validated.
     fn load(&self) -> Result<Scenario> {
-        let mut s = match (&self.preset, &self.scenario) {
-            (_, Some(path)) => Scenario::from_file(path)?,
-            (Some(name), None) => Scenario::preset(name)?,
-            (None, None) => Scenario::preset("paper")?,
-        };
+        let (text, origin) = self.text()?;
+        let sets = self.overrides()?;
+        let mut s = shipland::overrides::scenario_with_overrides(&text, &origin, &sets)?;
         if let Some(seed) = self.seed {
             s.simulation.seed = seed;
         }
@@ -95,13 +150,18 @@ fn parse_controller(s: &str) -> Result<ControllerKind, String> {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Fly one landing and write trajectory.csv and summary.json.
+    /// Fly one landing and write trajectory.csv, summary.json, scenario.toml and manifest.json.
     Run {
         #[command(flatten)]
         scenario: ScenarioArgs,
         /// Controller (default: the scenario's).
         #[arg(long, value_parser = parse_controller)]
         controller: Option<ControllerKind>,
+        #[command(flatten)]
+        script: ScriptArgs,
+        /// Also write the landing as landing.mcap for Foxglove (assets/foxglove-layout.json lays it out).
+        #[arg(long)]
+        mcap: bool,
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
@@ -148,9 +208,36 @@ enum Command {
         #[arg(long, value_parser = parse_shard)]
         shard: Option<[usize; 2]>,
         /// Keep the runs already in --out and fly the missing ones.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "force")]
         resume: bool,
+        /// Write into a folder that already holds files (a campaign there is started afresh; its files are replaced).
+        #[arg(long)]
+        force: bool,
         /// Result folder: runs.csv, aggregate.json, dispersion.png, campaign.json.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Fly a campaign at every point of a grid of scenario values (the same seeds at every point): sweep.csv, and
+    /// heatmap.png for two parameters.
+    Sweep {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Controller (default: each point's scenario's).
+        #[arg(long, value_parser = parse_controller)]
+        controller: Option<ControllerKind>,
+        /// A swept parameter: KEY.PATH=V1,V2,... (TOML values; repeatable, the first outermost).
+        #[arg(long, required = true, value_name = "KEY.PATH=V1,V2,...")]
+        grid: Vec<String>,
+        /// Runs per grid point.
+        #[arg(long)]
+        runs: usize,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Write into a folder that already holds files.
+        #[arg(long)]
+        force: bool,
+        /// Result folder: sweep.csv, heatmap.png, point-NNN/, scenario.toml, manifest.json.
         #[arg(long)]
         out: PathBuf,
     },
@@ -170,6 +257,8 @@ enum Command {
         /// The run's id.
         #[arg(long)]
         run: usize,
+        #[command(flatten)]
+        script: ScriptArgs,
         /// Output folder (default: DIR/run-ID).
         #[arg(long)]
         out: Option<PathBuf>,
@@ -181,6 +270,9 @@ enum Command {
         /// Controllers to fly, comma-separated (default: smc-dob,smc,pid).
         #[arg(long, value_delimiter = ',', value_parser = parse_controller)]
         controllers: Option<Vec<ControllerKind>>,
+        /// Figure format: png or svg (text kept as text, for a paper's editor).
+        #[arg(long, default_value = "png", value_parser = parse_format)]
+        format: shipland::report::figures::FigureFormat,
         /// Output folder.
         #[arg(long)]
         out: PathBuf,
@@ -260,6 +352,92 @@ enum Command {
         #[arg(default_value = "paper")]
         name: String,
     },
+}
+
+/// `--json` and `--require-landed`, for scripts.
+#[derive(Args, Clone, Copy)]
+struct ScriptArgs {
+    /// Print summary.json on standard output (instead of the summary lines).
+    #[arg(long)]
+    json: bool,
+    /// Exit with status 3 when the outcome is not `landed` (the files are written all the same).
+    #[arg(long)]
+    require_landed: bool,
+}
+
+fn parse_format(s: &str) -> Result<shipland::report::figures::FigureFormat, String> {
+    shipland::report::figures::FigureFormat::from_name(s).ok_or_else(|| {
+        format!(
+            "unknown figure format `{s}`: choose one of {}",
+            shipland::report::figures::FigureFormat::NAMES.join(", ")
+        )
+    })
+}
+
+/// Refuses an output folder that already holds files (other than a killed run's temporaries), unless `force`.
+fn check_empty_out(out: &std::path::Path, force: bool, what: &str) -> Result<()> {
+    if force {
+        return Ok(());
+    }
+    let Ok(entries) = std::fs::read_dir(out) else {
+        return Ok(());
+    };
+    let mut names: Vec<String> = entries
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| output::temp_name_pid(n).is_none())
+        .collect();
+    if names.is_empty() {
+        return Ok(());
+    }
+    names.sort();
+    let shown = names.iter().take(5).cloned().collect::<Vec<_>>().join(", ");
+    bail!(
+        "--out {}: the folder is not empty ({shown}{}): {what}",
+        out.display(),
+        if names.len() > 5 { ", ..." } else { "" }
+    );
+}
+
+/// The realised scenario of a flight with `kind`: the scenario as flown, its controller named, so that
+/// `shipland run --scenario scenario.toml` flies it again without options.
+fn realised(s: &Scenario, kind: ControllerKind) -> Scenario {
+    let mut r = s.clone();
+    r.controller.kind = kind;
+    r
+}
+
+/// Writes a flight's files (trajectory.csv, summary.json, scenario.toml, manifest.json) into `out` (which must
+/// exist).
+fn write_flight(
+    out: &std::path::Path,
+    s: &Scenario,
+    run: &sim::Run,
+    summary: &Summary,
+    manifest: &Manifest,
+) -> Result<()> {
+    output::write_run(out, &run.samples, &run.telemetry_blocks(), summary)?;
+    let kind = ControllerKind::from_name(&run.controller).unwrap_or(s.controller.kind);
+    provenance::write(out, Some(&realised(s, kind)), manifest)?;
+    Ok(())
+}
+
+/// Prints a flight's summary (as summary.json with `--json`, else as lines unless `--quiet`) and ends with status 3
+/// when `--require-landed` and the outcome is not `landed`.
+fn report_flight(summary: &Summary, script: ScriptArgs, quiet: bool, done: &str) {
+    if script.json {
+        out!("{}", output::summary_json(summary));
+    } else if !quiet {
+        print_summary(summary);
+        outln!("{done}");
+    }
+    if script.require_landed && summary.outcome != sim::Outcome::Landed {
+        output::stderr_line(&format!(
+            "--require-landed: the outcome is {}, not landed",
+            summary.outcome.name()
+        ));
+        std::process::exit(3);
+    }
 }
 
 fn parse_shard(s: &str) -> Result<[usize; 2], String> {
@@ -346,8 +524,60 @@ fn exit_now(code: i32) -> ! {
     std::process::exit(code)
 }
 
+/// Gives Mesa and wgpu a private runtime folder when `XDG_RUNTIME_DIR` is unset (Mesa prints an error line without
+/// one): `shipland-runtime-UID` in the temporary folder, made with mode 0700, or one of this process if that name is
+/// taken by something else. Called before any thread starts and before wgpu is used.
+fn ensure_runtime_dir() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|v| !v.is_empty()) {
+        return;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::{DirBuilderExt, MetadataExt, PermissionsExt};
+        let uid = std::fs::metadata("/proc/self").map_or(0, |m| m.uid());
+        let private = |dir: &std::path::Path| {
+            let _ = std::fs::DirBuilder::new().mode(0o700).create(dir);
+            std::fs::symlink_metadata(dir)
+                .is_ok_and(|m| m.is_dir() && m.uid() == uid && m.permissions().mode() & 0o077 == 0)
+        };
+        let tmp = std::env::temp_dir();
+        let mut dir = tmp.join(format!("shipland-runtime-{uid}"));
+        if !private(&dir) {
+            dir = tmp.join(format!("shipland-runtime-{uid}-{}", std::process::id()));
+            if !private(&dir) {
+                return;
+            }
+        }
+        // SAFETY: called at the start of `main`, before any other thread exists, so nothing reads the environment
+        // while it is changed.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", &dir) };
+    }
+}
+
 fn main() {
-    let cli = Cli::parse();
+    use clap::{CommandFactory, FromArgMatches};
+    let help = after_help();
+    let mut cmd = Cli::command().after_help(help.clone());
+    let names: Vec<String> = cmd
+        .get_subcommands()
+        .map(|c| c.get_name().to_string())
+        .collect();
+    for name in names {
+        cmd = cmd.mut_subcommand(name, |c| c.after_help(help.clone()));
+    }
+    let cli = match Cli::from_arg_matches(&cmd.get_matches()) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
+    output::set_quiet(cli.quiet);
+    #[cfg(feature = "render")]
+    if matches!(cli.command, Command::Render { .. }) {
+        ensure_runtime_dir();
+    }
+    #[cfg(feature = "app")]
+    if matches!(cli.command, Command::View { .. }) {
+        ensure_runtime_dir();
+    }
     install_signal_handler();
     if let Err(e) = real_main(cli) {
         // The library's messages already quote their causes: print each cause only once.
@@ -365,20 +595,35 @@ fn main() {
 }
 
 fn real_main(cli: Cli) -> Result<()> {
+    let quiet = cli.quiet;
     match cli.command {
         Command::Run {
             scenario,
             controller,
+            script,
+            mcap,
             out,
         } => {
             let s = scenario.load()?;
             let kind = controller.unwrap_or(s.controller.kind);
             let (run, summary) = fly(&s, kind)?;
             let dir = output::OutDir::create(&out)?;
-            output::write_run(&out, &run.samples, &run.telemetry_blocks(), &summary)?;
+            let manifest = Manifest::new("run").scenario(&s).controller(kind.name());
+            write_flight(&out, &s, &run, &summary, &manifest)?;
+            if mcap {
+                shipland::mcap_log::write_mcap(&out, &realised(&s, kind), &run)?;
+            }
             dir.keep();
-            print_summary(&summary);
-            outln!("wrote {}/trajectory.csv and summary.json", out.display());
+            report_flight(
+                &summary,
+                script,
+                quiet,
+                &format!(
+                    "wrote {}/trajectory.csv, summary.json, scenario.toml, manifest.json{}",
+                    out.display(),
+                    if mcap { " and landing.mcap" } else { "" }
+                ),
+            );
         }
         Command::Compare { scenario, out } => {
             let s = scenario.load()?;
@@ -396,9 +641,13 @@ fn real_main(cli: Cli) -> Result<()> {
                 for (run, summary) in runs.iter().zip(&summaries) {
                     let sub = dir.join(&run.controller);
                     subs.push(output::OutDir::create(&sub)?);
-                    output::write_run(&sub, &run.samples, &run.telemetry_blocks(), summary)?;
+                    let manifest = Manifest::new("compare")
+                        .scenario(&s)
+                        .controller(&run.controller);
+                    write_flight(&sub, &s, run, summary, &manifest)?;
                 }
                 output::write_atomic(&dir.join("compare.md"), table.as_bytes())?;
+                provenance::write(&dir, Some(&s), &Manifest::new("compare").scenario(&s))?;
                 subs.into_iter().for_each(output::OutDir::keep);
                 guard.keep();
             }
@@ -493,6 +742,7 @@ fn real_main(cli: Cli) -> Result<()> {
             threads,
             shard,
             resume,
+            force,
             out,
         } => {
             let max = shipland::batch::MAX_RUNS;
@@ -517,7 +767,7 @@ fn real_main(cli: Cli) -> Result<()> {
             shipland::batch::check_dispersion(&s)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", scenario.origin()))?;
             if s.dispersion.is_none() {
-                output::stderr_line(
+                output::progress_line(
                     "note: the scenario has no [dispersion] section: every run flies the same landing",
                 );
             }
@@ -532,12 +782,21 @@ fn real_main(cli: Cli) -> Result<()> {
                 shard,
                 out: &out,
                 resume,
+                force,
                 interrupt: &INTERRUPT,
-                progress: true,
+                progress: !quiet,
             })?;
+            if result.aggregate.is_some() {
+                let manifest = Manifest::new("batch")
+                    .scenario(&s)
+                    .seed(s.simulation.seed)
+                    .controller(kind.name());
+                provenance::write(&out, Some(&realised(&s, kind)), &manifest)?;
+            }
             let wall = t0.elapsed().as_secs_f64();
             let threads = result.threads;
             match &result.aggregate {
+                Some(_) if quiet => {}
                 Some(a) => outln!(
                     "{} landings ({}) in {wall:.1} s on {threads} threads: {:.1} % landed (95 % CI {:.1}–{:.1} %), touchdown error p95 {} m; wrote {}",
                     a.runs,
@@ -560,8 +819,103 @@ fn real_main(cli: Cli) -> Result<()> {
                 }
             }
         }
+        Command::Sweep {
+            scenario,
+            controller,
+            grid,
+            runs,
+            threads,
+            force,
+            out,
+        } => {
+            use shipland::batch::sweep;
+            let (text, origin) = scenario.text()?;
+            let sets = scenario.overrides()?;
+            let axes = grid
+                .iter()
+                .map(|g| sweep::Axis::parse(g))
+                .collect::<Result<Vec<_>, _>>()?;
+            let threads = threads
+                .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let opts = sweep::Options {
+                base_toml: &text,
+                origin: &origin,
+                sets: &sets,
+                seed: scenario.seed,
+                axes: &axes,
+                controller,
+                runs,
+                threads,
+                out: &out,
+                progress: !quiet,
+            };
+            // every point's scenario is checked before the folder is looked at or made
+            sweep::point_scenarios(&opts)?;
+            check_empty_out(
+                &out,
+                force,
+                "write over it with --force, or use a new folder",
+            )?;
+            let guard = output::OutDir::create(&out)?;
+            let points = sweep::run(&opts)?;
+            let mut s = shipland::overrides::scenario_with_overrides(&text, &origin, &sets)?;
+            if let Some(seed) = scenario.seed {
+                s.simulation.seed = seed;
+            }
+            let mut manifest = Manifest::new("sweep").scenario(&s);
+            if let Some(kind) = controller {
+                manifest = manifest.controller(kind.name());
+            }
+            provenance::write(&out, Some(&s), &manifest)?;
+            guard.keep();
+            if !quiet {
+                for p in &points {
+                    let label: Vec<String> = axes
+                        .iter()
+                        .zip(&p.at)
+                        .map(|(a, &i)| format!("{}={}", a.key, a.values[i]))
+                        .collect();
+                    outln!(
+                        "point {} ({}): {:.1} % landed (95 % CI {:.1}–{:.1} %), touchdown error p95 {} m",
+                        p.index,
+                        label.join(" "),
+                        100.0 * p.aggregate.success_rate,
+                        100.0 * p.aggregate.success_rate_ci95[0],
+                        100.0 * p.aggregate.success_rate_ci95[1],
+                        p.aggregate
+                            .touchdown_error_m
+                            .as_ref()
+                            .map_or("–".to_string(), |t| format!("{:.3}", t.p95)),
+                    );
+                }
+                outln!(
+                    "wrote {}/sweep.csv{}",
+                    out.display(),
+                    if axes.len() == 2 {
+                        " and heatmap.png"
+                    } else {
+                        ""
+                    }
+                );
+            }
+        }
         Command::BatchMerge { dirs, out } => {
             let a = shipland::batch::campaign::merge(&dirs, &out)?;
+            let path = out.join("campaign.json");
+            let campaign: shipland::batch::Campaign = serde_json::from_str(
+                &std::fs::read_to_string(&path)
+                    .with_context(|| format!("reading {}", path.display()))?,
+            )
+            .with_context(|| format!("reading {}", path.display()))?;
+            let base = Scenario::from_toml_str(
+                &campaign.scenario_toml,
+                &format!("{} (scenario_toml)", path.display()),
+            )?;
+            let manifest = Manifest::new("batch-merge")
+                .scenario(&base)
+                .seed(campaign.seed)
+                .controller(&campaign.controller);
+            provenance::write(&out, Some(&base), &manifest)?;
             outln!(
                 "merged {} runs from {} shards into {}: {:.1} % landed",
                 a.runs,
@@ -570,7 +924,12 @@ fn real_main(cli: Cli) -> Result<()> {
                 100.0 * a.success_rate
             );
         }
-        Command::Rerun { dir, run, out } => {
+        Command::Rerun {
+            dir,
+            run,
+            script,
+            out,
+        } => {
             let (campaign, s, seed) = shipland::batch::campaign::replay_scenario(&dir, run)?;
             let kind = ControllerKind::from_name(&campaign.controller).with_context(|| {
                 format!(
@@ -583,29 +942,41 @@ fn real_main(cli: Cli) -> Result<()> {
             let sim_run = sim::run(&s, kind)?;
             let summary = metrics::summarize(&sim_run, seed);
             let guard = output::OutDir::create(&run_out)?;
-            output::write_run(
-                &run_out,
-                &sim_run.samples,
-                &sim_run.telemetry_blocks(),
-                &summary,
-            )?;
+            // the realised scenario of this run: its dispersion drawn (so the section is dropped) and its seed set
+            let mut drawn = s.clone();
+            drawn.dispersion = None;
+            let manifest = Manifest::new("rerun")
+                .scenario(&drawn)
+                .controller(kind.name());
+            write_flight(&run_out, &drawn, &sim_run, &summary, &manifest)?;
             guard.keep();
-            print_summary(&summary);
-            outln!(
-                "run {run} (seed {seed}) replayed into {}",
-                run_out.display()
+            report_flight(
+                &summary,
+                script,
+                quiet,
+                &format!(
+                    "run {run} (seed {seed}) replayed into {}",
+                    run_out.display()
+                ),
             );
         }
         Command::Report {
             scenario,
             controllers,
+            format,
             out,
         } => {
             let s = scenario.load()?;
             let mut kinds = controllers.unwrap_or_else(|| ControllerKind::ALL.to_vec());
             let mut seen = std::collections::HashSet::new();
             kinds.retain(|k| seen.insert(*k));
-            let report = shipland::report::write_report(&out, &s, &kinds)?;
+            let guard = output::OutDir::create(&out)?;
+            let report = shipland::report::write_report_as(&out, &s, &kinds, format)?;
+            provenance::write(&out, Some(&s), &Manifest::new("report").scenario(&s))?;
+            guard.keep();
+            if quiet {
+                return Ok(());
+            }
             for r in &report.runs {
                 print_summary(&r.summary);
             }
@@ -658,7 +1029,14 @@ fn real_main(cli: Cli) -> Result<()> {
             let kind = controller.unwrap_or(s.controller.kind);
             let t0 = Instant::now();
             let run = sim::run(&s, kind)?;
+            let guard = output::OutDir::create(&out)?;
             let report = shipland::render::render_to_dir(&s, &run, &req, &out)?;
+            let manifest = Manifest::new("render").scenario(&s).controller(kind.name());
+            provenance::write(&out, Some(&realised(&s, kind)), &manifest)?;
+            guard.keep();
+            if quiet {
+                return Ok(());
+            }
             outln!("adapter: {}", report.adapter);
             for (label, (n, wall)) in ["4x MSAA (scene.png)", "no MSAA (video)"]
                 .iter()
@@ -737,7 +1115,11 @@ fn real_main(cli: Cli) -> Result<()> {
         Command::EnvPlots { out } => {
             let guard = output::OutDir::create(&out)?;
             let lines = shipland::envplot::write_all(&out)?;
+            provenance::write(&out, None, &Manifest::new("env-plots"))?;
             guard.keep();
+            if quiet {
+                return Ok(());
+            }
             for line in lines {
                 outln!("{line}");
             }

@@ -118,7 +118,8 @@ fn run_writes_trajectory_and_summary() {
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(names.len(), 2, "{names:?}");
+    // trajectory.csv, summary.json and the provenance: scenario.toml and manifest.json
+    assert_eq!(names.len(), 4, "{names:?}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -568,7 +568,8 @@ fn env_plots_writes_every_figure_and_preset_prints_sea_state_5() {
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(names.len(), 4, "{names:?}");
+    // the four figures and manifest.json
+    assert_eq!(names.len(), 5, "{names:?}");
     let _ = std::fs::remove_dir_all(&dir);
 
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_shipland"))

@@ -135,7 +135,9 @@ fn killed_campaign_with_a_damaged_journal_resumes_to_the_clean_result() {
                 "aggregate.json",
                 "campaign.json",
                 "dispersion.png",
-                "runs.csv"
+                "manifest.json",
+                "runs.csv",
+                "scenario.toml"
             ],
             "{damage}"
         );
@@ -515,7 +517,9 @@ fn temporaries_of_dead_processes_are_swept() {
     names.sort();
     let mut want = vec![
         format!(".trajectory.csv.{live}.tmp"),
+        "manifest.json".to_string(),
         "notes.tmp".to_string(),
+        "scenario.toml".to_string(),
         "summary.json".to_string(),
         "trajectory.csv".to_string(),
     ];

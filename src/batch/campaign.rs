@@ -91,6 +91,9 @@ pub struct Options<'a> {
     pub out: &'a Path,
     /// Keep the rows already in the folder and run only the missing ones.
     pub resume: bool,
+    /// Without `resume`: write into a folder that already holds files (a campaign there is started afresh). Without
+    /// either, such a folder is refused.
+    pub force: bool,
     /// Set from outside (Ctrl-C) to stop starting new runs.
     pub interrupt: &'a AtomicBool,
     /// Show progress on stderr.
@@ -401,6 +404,27 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
     }
     let dir = OutDir::create(opts.out)?;
     let _lock = FolderLock::acquire(opts.out)?;
+    if !opts.resume && !opts.force {
+        let mut names: Vec<String> = std::fs::read_dir(opts.out)
+            .map(|d| {
+                d.flatten()
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|n| n != LOCK && output::temp_name_pid(n).is_none())
+                    .collect()
+            })
+            .unwrap_or_default();
+        if !names.is_empty() {
+            names.sort();
+            let more = if names.len() > 5 { ", ..." } else { "" };
+            names.truncate(5);
+            return Err(BatchError::Invalid(format!(
+                "--out {}: the folder is not empty ({}{more}): continue the campaign there with --resume, write \
+                 over it with --force, or use a new folder",
+                opts.out.display(),
+                names.join(", ")
+            )));
+        }
+    }
     let journal_path = opts.out.join(JOURNAL);
     let mut done: BTreeMap<usize, RunRow> = BTreeMap::new();
     if opts.resume {
