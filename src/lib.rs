@@ -26,9 +26,12 @@ pub mod batch;
 pub mod control;
 pub mod envplot;
 pub mod jet;
+pub mod mcap_log;
 pub mod metrics;
 pub mod nav;
 pub mod output;
+pub mod overrides;
+pub mod provenance;
 pub mod psd;
 pub mod reference;
 #[cfg(feature = "render")]
