@@ -24,6 +24,7 @@
 pub mod app;
 pub mod batch;
 pub mod control;
+pub mod deck;
 pub mod envplot;
 pub mod jet;
 pub mod metrics;

@@ -1,4 +1,4 @@
-//! The `shipland` command line: `run`, `compare`, `bench`, `preset`, `env-plots`.
+//! The `shipland` command line: `run`, `compare`, `bench`, `preset`, `env-plots`, `deck-predict`, …
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, Parser, Subcommand};
@@ -253,6 +253,18 @@ enum Command {
         /// Resize, minimise and restore the window while drawing (a test of the surface's reconfiguration).
         #[arg(long, hide = true)]
         resize_cycle: bool,
+    },
+    /// Predict the deck's motion from the ship's broadcast and write the prediction error against the horizon
+    /// (prediction.csv, prediction_error.png, prediction_time.png).
+    DeckPredict {
+        #[command(flatten)]
+        scenario: ScenarioArgs,
+        /// Seconds of forecasts (one a second) to average over.
+        #[arg(long, default_value_t = 1200.0)]
+        duration: f64,
+        /// Output folder.
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Print a built-in scenario's TOML (a starting point for your own).
     Preset {
@@ -733,6 +745,44 @@ fn real_main(cli: Cli) -> Result<()> {
                 "{}",
                 shipland::scenario::preset_toml(&name).unwrap_or(shipland::scenario::PAPER_TOML)
             );
+        }
+        Command::DeckPredict {
+            scenario,
+            duration,
+            out,
+        } => {
+            let s = scenario.load()?;
+            let options = shipland::deck::EvaluationOptions {
+                duration_s: duration,
+                ..Default::default()
+            };
+            let t0 = Instant::now();
+            let e = shipland::deck::evaluate_scenario(&s, &options)?;
+            let wall = t0.elapsed().as_secs_f64();
+            let guard = output::OutDir::create(&out)?;
+            let files = shipland::deck::write_evaluation(&out, &e)?;
+            guard.keep();
+            use shipland::deck::Channel;
+            for c in [Channel::Heave, Channel::Roll, Channel::Pitch] {
+                outln!(
+                    "{}: RMSE/σ {:.3} at 1 s, {:.3} at 3 s, {:.3} at 5 s, {:.3} at 10 s (σ = {:.4} {}, AR order {})",
+                    c.name(),
+                    e.ratio_at(c, 1.0),
+                    e.ratio_at(c, 3.0),
+                    e.ratio_at(c, 5.0),
+                    e.ratio_at(c, 10.0),
+                    e.std[c.index()] * c.unit().1,
+                    c.unit().0,
+                    e.orders[c.index()]
+                );
+            }
+            outln!(
+                "{} forecasts over {duration} s of broadcast in {wall:.2} s",
+                e.forecasts
+            );
+            for f in files {
+                outln!("wrote {}", f.display());
+            }
         }
         Command::EnvPlots { out } => {
             let guard = output::OutDir::create(&out)?;

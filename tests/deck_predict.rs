@@ -1,0 +1,198 @@
+//! The deck-motion predictor against theory: the k-step error of an AR(2) process, the growth of the error with the
+//! horizon on the spectral sea, and causality (it never reads the future).
+
+use shipland::deck::{
+    ArPredictor, ArSettings, Broadcast, BroadcastSettings, Channel, DeckPredictor, DeckSample,
+    EvaluationOptions, evaluate_scenario,
+};
+use shipland::rng::Rng;
+use shipland::scenario::Scenario;
+
+/// On a synthetic AR(2) (φ = 1.5, −0.8: poles at radius 0.89, a period of 11 steps, like a narrow-band sea at
+/// Δ = 0.5 s), the predictor's empirical k-step mean square error matches the theoretical `σ²_e Σ_{j<k} ψ_j²` of the
+/// true model within 6 % for k = 1 … 10.
+///
+/// Why 6 %: the MSE is a mean of squared Gaussian errors, whose relative standard error is √(2/N_eff); forecasts
+/// made every 2 samples over 96 000 samples, whose k-step errors overlap for k samples, give N_eff ≥ 96 000 / k, so at
+/// k = 10 the standard error is 1.4 % and 6 % is four of them. The fitted coefficients' own error (N = 4000 samples
+/// per fit, p = 2) adds a relative O(p/N) = 0.05 % to the MSE.
+#[test]
+fn ar2_k_step_error_matches_theory() {
+    let phi = [1.5, -0.8];
+    let sigma_e = 0.3;
+    let n = 100_000;
+    let mut rng = Rng::new(42);
+    let mut x = vec![0.0f64; n + 500];
+    for t in 2..x.len() {
+        x[t] = phi[0] * x[t - 1] + phi[1] * x[t - 2] + sigma_e * rng.normal();
+    }
+    let x = &x[500..];
+    let settings = ArSettings {
+        rate_hz: 2.0,
+        step_s: 0.5,
+        max_order: 12,
+        history_s: 2000.0,
+        refit_s: 100.0,
+        min_history_s: 200.0,
+    };
+    let mut p = ArPredictor::new(settings);
+    let k_max = 10;
+    let mut sq = [0.0f64; 11];
+    let mut count = 0usize;
+    for t in 0..n - k_max {
+        p.push(x[t]);
+        if t < 4000 || t % 2 != 0 {
+            continue;
+        }
+        let fc = p.forecast(t as f64 * 0.5, k_max).expect("fitted");
+        for k in 1..=k_max {
+            sq[k] += (fc.value[k + 1] - x[t + k]).powi(2);
+        }
+        count += 1;
+    }
+    // ψ weights of the true model
+    let mut psi = [0.0f64; 11];
+    psi[0] = 1.0;
+    psi[1] = phi[0];
+    for j in 2..=k_max {
+        psi[j] = phi[0] * psi[j - 1] + phi[1] * psi[j - 2];
+    }
+    let mut acc = 0.0;
+    for k in 1..=k_max {
+        acc += psi[k - 1] * psi[k - 1];
+        let theory = sigma_e * sigma_e * acc;
+        let measured = sq[k] / count as f64;
+        let rel = measured / theory - 1.0;
+        assert!(
+            rel.abs() < 0.06,
+            "k = {k}: measured MSE {measured:.5}, theory {theory:.5} ({:+.1} %)",
+            100.0 * rel
+        );
+    }
+    // and the model's own forecast variance (fitted ψ weights) agrees with the theory as closely
+    let fc = p.forecast(0.0, k_max).unwrap();
+    let theory10 = sigma_e * sigma_e * acc;
+    assert!(
+        (fc.var[k_max] / theory10 - 1.0).abs() < 0.06,
+        "model variance at k = 10: {} vs {theory10}",
+        fc.var[k_max]
+    );
+}
+
+/// On the spectral sea of `sea-state-5`, the heave, roll and pitch prediction errors grow with the horizon, from
+/// the noise and latency floor (below 0.1 σ at 0 s: the 0.2 s latency over a 9 s motion is 0.14 rad of phase,
+/// 0.14 σ √(1 − …) at most, and the forecast removes most of it) to about the motion's own spread at 10 s (between
+/// 0.5 σ and 1.3 σ: a forecast of a Gaussian process never does worse than √2 σ, and at 10 s, more than a period
+/// ahead, it has lost most of its skill), and stay within the deck-1 bar at 3 s and 5 s.
+#[test]
+fn spectral_sea_error_grows_with_the_horizon() {
+    let s = Scenario::preset("sea-state-5").unwrap();
+    let e = evaluate_scenario(
+        &s,
+        &EvaluationOptions {
+            duration_s: 600.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    for c in [Channel::Heave, Channel::Roll, Channel::Pitch] {
+        let r: Vec<f64> = [0.0, 1.0, 2.0, 3.0, 5.0, 7.0]
+            .iter()
+            .map(|&h| e.ratio_at(c, h))
+            .collect();
+        for w in r.windows(2) {
+            assert!(w[1] > w[0], "{}: RMSE/σ not growing: {r:?}", c.name());
+        }
+        assert!(r[0] < 0.1, "{}: at 0 s {:.3}", c.name(), r[0]);
+        let r10 = e.ratio_at(c, 10.0);
+        assert!(r10 > 0.5 && r10 < 1.3, "{}: at 10 s {r10:.3}", c.name());
+    }
+    assert!(e.ratio_at(Channel::Heave, 3.0) <= 0.3);
+    assert!(e.ratio_at(Channel::Heave, 5.0) <= 0.5);
+}
+
+fn wave(t: f64) -> DeckSample {
+    let (w1, w2) = (0.6, 0.75);
+    DeckSample {
+        t_s: t,
+        heave_m: (w1 * t).sin() + 0.5 * (w2 * t + 1.0).sin(),
+        roll_rad: 0.05 * (w1 * t + 0.3).sin(),
+        pitch_rad: 0.02 * (w2 * t).cos(),
+        heave_rate_mps: w1 * (w1 * t).cos() + 0.5 * w2 * (w2 * t + 1.0).cos(),
+        roll_rate_radps: 0.05 * w1 * (w1 * t + 0.3).cos(),
+        pitch_rate_radps: -0.02 * w2 * (w2 * t).sin(),
+    }
+}
+
+/// Forecasts made every 0.1 s from t = 0 to 100 s, at leads 0 … 10 s, of two predictors listening to broadcasts
+/// of two motions that are equal until `change_s` = 60 s and differ after (a step of 2 m in heave, 0.1 rad in roll).
+fn forecasts(changed: bool) -> Vec<(f64, Vec<u64>)> {
+    let change_s = 60.0;
+    let truth = |t: f64| {
+        let mut x = wave(t);
+        if changed && t > change_s {
+            x.heave_m += 2.0;
+            x.roll_rad += 0.1;
+        }
+        x
+    };
+    let settings = BroadcastSettings {
+        warmup_s: 0.0,
+        ..BroadcastSettings::default()
+    };
+    let mut b = Broadcast::new(settings, 7);
+    let mut p = DeckPredictor::new(ArSettings {
+        min_history_s: 30.0,
+        ..ArSettings::default()
+    });
+    let mut out = Vec::new();
+    for i in 0..=1000 {
+        let now = i as f64 * 0.1;
+        while let Some(x) = b.receive_from(truth, now) {
+            p.push(&x);
+        }
+        if let Some(fc) = p.forecast(now, 10.0) {
+            let bits = (0..=20)
+                .flat_map(|k| {
+                    Channel::ALL.map(|c| {
+                        let (v, var) = fc.at(c, now + 0.5 * k as f64);
+                        v.to_bits() ^ var.to_bits().rotate_left(1)
+                    })
+                })
+                .collect();
+            out.push((now, bits));
+        }
+    }
+    out
+}
+
+/// The predictor never reads the future: with the motion changed only after t = 60 s, every forecast made before
+/// the changed samples can have arrived (60 s + the 0.2 s latency) is bitwise the same; and the forecasts after it
+/// do change (so the comparison can fail).
+#[test]
+fn predictions_never_read_the_future() {
+    let a = forecasts(false);
+    let b = forecasts(true);
+    assert_eq!(a.len(), b.len());
+    assert!(a.len() > 500, "only {} forecasts", a.len());
+    let latency = BroadcastSettings::default().latency_s;
+    let mut before = 0;
+    let mut differ_after = 0;
+    for ((ta, fa), (tb, fb)) in a.iter().zip(&b) {
+        assert_eq!(ta, tb);
+        if *ta < 60.0 + latency - 1e-6 {
+            assert_eq!(
+                fa, fb,
+                "forecast at t = {ta} moved with a change after 60 s"
+            );
+            before += 1;
+        } else if *ta > 60.0 + latency + 0.15 && fa != fb {
+            differ_after += 1;
+        }
+    }
+    assert!(before > 200, "{before} forecasts before the change");
+    assert!(
+        differ_after > 300,
+        "only {differ_after} forecasts after the change differ"
+    );
+}
