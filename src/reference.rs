@@ -27,17 +27,53 @@ pub enum Phase {
     Decel,
     /// ITP part 2: descent onto the deck.
     Descent,
+    /// Held at the hover, waiting for the landing decision ([`Vertical::Hold`]).
+    Hold,
+    /// Climbing back to the hover after a wave-off ([`Vertical::WaveOff`]).
+    WaveOff,
 }
 
 impl Phase {
-    /// A small integer for logs: 0 glide, 1 decel, 2 descent.
+    /// A small integer for logs: 0 glide, 1 decel, 2 descent, 3 hold, 4 wave-off.
     pub fn index(self) -> u8 {
         match self {
             Phase::Glide => 0,
             Phase::Decel => 1,
             Phase::Descent => 2,
+            Phase::Hold => 3,
+            Phase::WaveOff => 4,
         }
     }
+}
+
+/// What the landing decision ([`crate::deck::Designator`]) tells the reference about the vertical part of the ITP
+/// after the deceleration: the only way it acts on the reference. Every transition keeps the reference C²: a descent
+/// starts from rest at the hover with zero acceleration (its quintic and the deck-following smoothstep start flat),
+/// and a wave-off starts from the reference's own height and deck-following jets at that instant
+/// ([`Reference::vertical_at`]) and ends at rest at the hover.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Vertical {
+    /// The descent starts at the end of the deceleration, as scheduled (no landing decision).
+    Scheduled,
+    /// At rest at the hover (gear `hover_height_m` over the target's mean position, no deck following).
+    Hold,
+    /// The scheduled descent's profile, started at `start_s` instead of at the end of the deceleration.
+    DescendFrom {
+        /// When this descent started.
+        start_s: f64,
+    },
+    /// Back to the hover from the height and deck-following weight the reference had at `start_s`, by quintics
+    /// over `duration_s`; then at rest at the hover.
+    WaveOff {
+        /// When the wave-off started.
+        start_s: f64,
+        /// How long the climb back takes.
+        duration_s: f64,
+        /// The gear's height over the target at `start_s`.
+        height_m: Jet,
+        /// The deck-following weight at `start_s`.
+        follow: Jet,
+    },
 }
 
 /// The reference at one instant.
@@ -156,8 +192,75 @@ impl Reference {
         self.v_glide_mps
     }
 
-    /// The reference relative to the deck target's mean position, before deck following.
-    fn relative(&self, t: f64) -> (Jet3, Phase) {
+    /// Duration of the descent from the hover to the deck.
+    pub fn descent_duration_s(&self) -> f64 {
+        self.touchdown_s - self.descent_start_s()
+    }
+
+    /// The scheduled descent's gear height over the target at `t` (≥ the descent's start).
+    fn scheduled_height(&self, t: f64) -> Jet {
+        if t < self.touchdown_s {
+            self.descent.at(t - self.descent_start_s())
+        } else {
+            Jet::new(
+                -self.sink_rate_mps * (t - self.touchdown_s),
+                -self.sink_rate_mps,
+                0.0,
+            )
+        }
+    }
+
+    /// After the deceleration (`t ≥` [`Reference::descent_start_s`]): the gear's height over the target and the
+    /// deck-following weight as jets, and the phase, as `v` has them.
+    pub fn vertical_at(&self, t: f64, v: &Vertical) -> (Jet, Jet, Phase) {
+        let t_c = self.descent_start_s();
+        let hover = || {
+            (
+                Jet::constant(self.hover_com_m - self.gear_height_m),
+                Jet::constant(0.0),
+                Phase::Hold,
+            )
+        };
+        match *v {
+            Vertical::Scheduled => (
+                self.scheduled_height(t),
+                smoothstep5(t, t_c, self.blend_s),
+                Phase::Descent,
+            ),
+            Vertical::Hold => hover(),
+            Vertical::DescendFrom { start_s } => {
+                let ts = t - (start_s - t_c);
+                if ts < t_c {
+                    return hover();
+                }
+                (
+                    self.scheduled_height(ts),
+                    smoothstep5(ts, t_c, self.blend_s),
+                    Phase::Descent,
+                )
+            }
+            Vertical::WaveOff {
+                start_s,
+                duration_s,
+                height_m: h,
+                follow: w,
+            } => {
+                let s = t - start_s;
+                if s >= duration_s {
+                    return hover();
+                }
+                let s = s.max(0.0);
+                let hover_m = self.hover_com_m - self.gear_height_m;
+                let qh = Quintic::new(h.v, h.d, h.dd, hover_m, 0.0, 0.0, duration_s);
+                let qw = Quintic::new(w.v, w.d, w.dd, 0.0, 0.0, 0.0, duration_s);
+                (qh.at(s), qw.at(s), Phase::WaveOff)
+            }
+        }
+    }
+
+    /// The reference relative to the deck target's mean position, before deck following, and the deck-following
+    /// weight.
+    fn relative(&self, t: f64, v: &Vertical) -> (Jet3, Phase, Jet) {
         if t < self.glide_s {
             let p = self.r0_m + self.v_glide_mps * t;
             return (
@@ -167,6 +270,7 @@ impl Reference {
                     a: DVec3::ZERO,
                 },
                 Phase::Glide,
+                Jet::constant(0.0),
             );
         }
         let t_c = self.glide_s + self.decel_s;
@@ -177,35 +281,33 @@ impl Reference {
             let p = gate + self.v_glide_mps * self.decel_s * (tau - t3 + 0.5 * t3 * tau);
             let v = self.v_glide_mps * (1.0 - 3.0 * t2 + 2.0 * t3);
             let a = self.v_glide_mps * (-6.0 * tau + 6.0 * t2) / self.decel_s;
-            return (Jet3 { p, v, a }, Phase::Decel);
+            return (Jet3 { p, v, a }, Phase::Decel, Jet::constant(0.0));
         }
-        let h = if t < self.touchdown_s {
-            self.descent.at(t - t_c)
-        } else {
-            Jet::new(
-                -self.sink_rate_mps * (t - self.touchdown_s),
-                -self.sink_rate_mps,
-                0.0,
-            )
-        };
+        let (h, w, phase) = self.vertical_at(t, v);
         let z = Jet::new(h.v + self.gear_height_m, h.d, h.dd);
         (
             Jet3::from_axes(Jet::constant(0.0), Jet::constant(0.0), z),
-            Phase::Descent,
+            phase,
+            w,
         )
     }
 
-    /// p_d, v_d, a_d of the centre of mass at time `t` (world frame).
+    /// p_d, v_d, a_d of the centre of mass at time `t` (world frame), with the scheduled descent.
     pub fn at(&self, t: f64) -> RefState {
-        let (rel, phase) = self.relative(t);
+        self.at_with(t, &Vertical::Scheduled)
+    }
+
+    /// p_d, v_d, a_d of the centre of mass at time `t` (world frame), with the vertical plan `v` of the landing
+    /// decision.
+    pub fn at_with(&self, t: f64, v: &Vertical) -> RefState {
+        let (rel, phase, w) = self.relative(t, v);
         let mean = self.ship.target_mean(t);
         let mut jet = mean + rel;
-        if phase == Phase::Descent {
-            let w = smoothstep5(t, self.descent_start_s(), self.blend_s);
-            if w.v > 0.0 {
-                let deck = self.ship.state(t).target - mean;
-                jet = jet + deck.scaled_by(w);
-            }
+        // the smoothstep is exactly 0 (all derivatives) before the blend starts and > 0 after; a wave-off's weight
+        // quintic may pass below 0 and must still be applied
+        if w != Jet::constant(0.0) {
+            let deck = self.ship.state(t).target - mean;
+            jet = jet + deck.scaled_by(w);
         }
         RefState { jet, phase }
     }
@@ -315,5 +417,80 @@ mod tests {
         for g in &s.wind.gusts {
             assert_eq!(r.at(g.start_s).phase, Phase::Glide);
         }
+    }
+
+    /// The landing decision's plans keep the reference C² (position, velocity and acceleration continuous to
+    /// 1e-6 across each switch: the jets on either side of an instant agree to rounding, far below the 1e-6 a step of
+    /// the smallest term, a 4 m quintic's acceleration, would show) and its derivatives exact (central differences,
+    /// as the scheduled reference's test): hold, descend at 50 s, wave off at 52.3 s (mid-descent, deck following
+    /// half blended in), hold, descend again at 60 s.
+    #[test]
+    fn holds_descents_and_wave_offs_stay_c2() {
+        let (_, r) = paper();
+        let t_c = r.descent_start_s();
+        let go1 = t_c + 3.0;
+        let wo = go1 + 2.3;
+        let d1 = Vertical::DescendFrom { start_s: go1 };
+        let (h, w, _) = r.vertical_at(wo, &d1);
+        assert!(
+            w.v > 0.2 && w.v < 0.9 && h.d < -0.3,
+            "wave-off mid-descent: {h:?} {w:?}"
+        );
+        let off = Vertical::WaveOff {
+            start_s: wo,
+            duration_s: 4.0,
+            height_m: h,
+            follow: w,
+        };
+        let go2 = wo + 4.0 + 2.7;
+        let d2 = Vertical::DescendFrom { start_s: go2 };
+        let plan = |t: f64| {
+            if t < go1 {
+                Vertical::Hold
+            } else if t < wo {
+                d1
+            } else if t < go2 {
+                off
+            } else {
+                d2
+            }
+        };
+        for tb in [go1, wo, wo + 4.0, go2] {
+            let (a, b) = (
+                r.at_with(tb - 1e-9, &plan(tb - 1e-9)).jet,
+                r.at_with(tb + 1e-9, &plan(tb + 1e-9)).jet,
+            );
+            assert!(
+                (a.p - b.p).length() < 1e-6
+                    && (a.v - b.v).length() < 1e-6
+                    && (a.a - b.a).length() < 1e-5,
+                "at {tb}: {a:?} vs {b:?}"
+            );
+        }
+        assert_eq!(r.at_with(go1 - 0.5, &plan(go1 - 0.5)).phase, Phase::Hold);
+        assert_eq!(r.at_with(wo + 1.0, &off).phase, Phase::WaveOff);
+        assert_eq!(r.at_with(wo + 4.5, &off).phase, Phase::Hold);
+        let h_step = 1e-5;
+        let mut t = t_c + 0.01;
+        while t < go2 + 8.0 {
+            let v = plan(t);
+            let j = r.at_with(t, &v).jet;
+            let vp = (r.at_with(t + h_step, &v).jet.p - r.at_with(t - h_step, &v).jet.p)
+                / (2.0 * h_step);
+            let ap = (r.at_with(t + h_step, &v).jet.v - r.at_with(t - h_step, &v).jet.v)
+                / (2.0 * h_step);
+            assert!((j.v - vp).length() < 1e-5, "t={t}: v {} vs {}", j.v, vp);
+            assert!((j.a - ap).length() < 1e-4, "t={t}: a {} vs {}", j.a, ap);
+            t += 0.113;
+        }
+        // the second descent meets the deck where the scheduled one would, shifted in time
+        let td = go2 + r.descent_duration_s();
+        let ship = ShipMotion::new(&Scenario::paper().ship, r.touchdown_s());
+        let deck = ship.state(td).target;
+        let g = r.at_with(td, &d2).jet.p - deck.p;
+        assert!(
+            (g - DVec3::Z * Scenario::paper().uav.gear_height_m).length() < 1e-9,
+            "{g}"
+        );
     }
 }
