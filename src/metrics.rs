@@ -65,6 +65,20 @@ pub struct Summary {
     pub observer: Option<ObserverSummary>,
     /// Use of the control force over the approach.
     pub control: ControlSummary,
+    /// What the landing decision did.
+    pub landing_decision: LandingDecisionSummary,
+}
+
+/// The landing decision's figures (`landing_decision.kind = "none"`: no wait, no wave-off).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LandingDecisionSummary {
+    /// `none` or `quiescent`.
+    pub kind: crate::deck::DecisionKind,
+    /// From the scheduled start of the descent to the start of the last descent (or to the end of a `waved_off`
+    /// run).
+    pub wait_s: f64,
+    /// Wave-offs (climbs back to the hover during a descent).
+    pub wave_offs: u32,
 }
 
 /// Touchdown figures.
@@ -98,6 +112,14 @@ pub struct TouchdownSummary {
     pub peak_gear_load_n: f64,
     /// Whether the deck lock latched.
     pub deck_locked: bool,
+    /// The deck's roll at first contact (positive starboard down).
+    pub deck_roll_deg: f64,
+    /// The deck's pitch at first contact (positive bow down).
+    pub deck_pitch_deg: f64,
+    /// The deck target's vertical velocity at first contact (up positive).
+    pub deck_heave_rate_mps: f64,
+    /// Whether the three were within `[landing_decision]`'s deck limits.
+    pub within_deck_limits: bool,
 }
 
 /// Tracking error figures.
@@ -247,8 +269,21 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
             slide_path_m: a.slide_path_m,
             peak_gear_load_n: a.peak_gear_load_n,
             deck_locked: a.deck_locked,
+            deck_roll_deg: t.deck_roll_deg,
+            deck_pitch_deg: t.deck_pitch_deg,
+            deck_heave_rate_mps: t.deck_heave_rate_mps,
+            within_deck_limits: t.within_deck_limits,
         }
     });
+    let landing_decision = LandingDecisionSummary {
+        kind: if run.decision.is_some() {
+            crate::deck::DecisionKind::Quiescent
+        } else {
+            crate::deck::DecisionKind::None
+        },
+        wait_s: run.decision.as_ref().map_or(0.0, |d| d.wait_s),
+        wave_offs: run.decision.as_ref().map_or(0, |d| d.wave_offs),
+    };
     Summary {
         outcome: run.outcome,
         reason: run.reason.clone(),
@@ -261,6 +296,7 @@ pub fn summarize(run: &Run, seed: u64) -> Summary {
         tracking,
         observer,
         control,
+        landing_decision,
     }
 }
 

@@ -12,6 +12,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 pub use crate::control::{ControllerConfig, ControllerKind, PidConfig};
+pub use crate::deck::{DecisionKind, LandingDecisionConfig};
 pub use crate::reference::ApproachConfig;
 pub use crate::sea::{RaoConfig, SeaConfig, WaveSpectrumKind};
 pub use crate::ship::{ShipConfig, ShipMotionConfig, SinusoidDeg, SinusoidM};
@@ -32,6 +33,10 @@ pub const SEA_STATE_5_TOML: &str = include_str!("../scenarios/sea-state-5.toml")
 pub const SEA_STATE_5_POINT_FORCE_TOML: &str =
     include_str!("../scenarios/sea-state-5-point-force.toml");
 
+/// The sea-state-5 environment in a sea-state-6 seaway (Hs 5 m), flown by the multirotor with the landing decision
+/// `quiescent` (`--preset sea-state-6`).
+pub const SEA_STATE_6_TOML: &str = include_str!("../scenarios/sea-state-6.toml");
+
 /// The paper's approach, gusts and ship flown by a 40 kg X8 multirotor (`--preset paper-multirotor`).
 pub const PAPER_MULTIROTOR_TOML: &str = include_str!("../scenarios/paper-multirotor.toml");
 
@@ -41,6 +46,7 @@ pub const PRESET_NAMES: &[&str] = &[
     "paper-multirotor",
     "sea-state-5",
     "sea-state-5-point-force",
+    "sea-state-6",
 ];
 
 /// The TOML text of a built-in preset.
@@ -50,6 +56,7 @@ pub fn preset_toml(name: &str) -> Option<&'static str> {
         "paper-multirotor" => Some(PAPER_MULTIROTOR_TOML),
         "sea-state-5" => Some(SEA_STATE_5_TOML),
         "sea-state-5-point-force" => Some(SEA_STATE_5_POINT_FORCE_TOML),
+        "sea-state-6" => Some(SEA_STATE_6_TOML),
         _ => None,
     }
 }
@@ -199,6 +206,9 @@ pub struct Scenario {
     /// Touchdown limits that decide the outcome.
     #[serde(default)]
     pub touchdown: TouchdownConfig,
+    /// The landing decision (wait for a quiescent deck or not) and the deck limits at touchdown.
+    #[serde(default, skip_serializing_if = "LandingDecisionConfig::is_default")]
+    pub landing_decision: LandingDecisionConfig,
     /// How Monte-Carlo campaigns (`shipland batch`) randomise this scenario; ignored by single runs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dispersion: Option<DispersionConfig>,
@@ -325,11 +335,13 @@ pub struct DispersionConfig {
     pub mass_scale: Option<Dist>,
     /// Multiplies the UAV's drag areas.
     pub drag_scale: Option<Dist>,
+    /// Added to `ship.sea.time_offset_s`: the landing meets the same seaway at another moment.
+    pub sea_time_offset_s: Option<Dist>,
 }
 
 impl DispersionConfig {
     /// The keys and their distributions, in a fixed order.
-    pub fn entries(&self) -> [(&'static str, Option<Dist>); 10] {
+    pub fn entries(&self) -> [(&'static str, Option<Dist>); 11] {
         [
             ("gust_onset_offset_s", self.gust_onset_offset_s),
             ("gust_peak_scale", self.gust_peak_scale),
@@ -341,6 +353,7 @@ impl DispersionConfig {
             ("start_offset_m", self.start_offset_m),
             ("mass_scale", self.mass_scale),
             ("drag_scale", self.drag_scale),
+            ("sea_time_offset_s", self.sea_time_offset_s),
         ]
     }
 }
@@ -571,6 +584,7 @@ impl Scenario {
                 });
             }
             c.range("ship.sea.gamma", sea.gamma, 1.0, 10.0);
+            c.range("ship.sea.time_offset_s", sea.time_offset_s, -1.0e6, 1.0e6);
             c.range(
                 "ship.sea.wave_direction_deg",
                 sea.wave_direction_deg,
@@ -1051,6 +1065,21 @@ impl Scenario {
             c.positive("touchdown.tip_over_deg", a, 90.0);
         }
         c.positive("touchdown.deck_lock_radius_m", td.deck_lock_radius_m, 100.0);
+        let ld = &self.landing_decision;
+        c.errors
+            .extend(ld.validate(self.approach.descent_duration_s));
+        if ld.kind == DecisionKind::Quiescent
+            && ld.max_wait_s.is_finite()
+            && self.nominal_touchdown_s().is_finite()
+            && s.end_time_s < self.nominal_touchdown_s() + ld.max_wait_s + 1.0
+        {
+            let allowed = format!(
+                "at least the nominal touchdown time + landing_decision.max_wait_s + 1 s ({:.1} s) with \
+                 landing_decision.kind = \"quiescent\"",
+                self.nominal_touchdown_s() + ld.max_wait_s + 1.0
+            );
+            c.push("simulation.end_time_s", s.end_time_s, &allowed);
+        }
         c.range("ship.deck_friction", self.ship.deck_friction, 0.0, 2.0);
         if let Some(m) = self.controller.nominal_mass_kg {
             c.positive("controller.nominal_mass_kg", m, 10000.0);

@@ -223,6 +223,7 @@ impl SeaMotion {
         let dw = (hi - lo) / n as f64;
         let beta = sea.wave_direction_deg.to_radians();
         let mut out = SeaMotion::default();
+        let shift = sea.time_offset_s;
         for i in 0..n {
             let omega = lo + (i as f64 + rng.uniform()) * dw;
             let phase = rng.uniform_in(-PI, PI);
@@ -233,10 +234,12 @@ impl SeaMotion {
             }
             // cos(ω_e t + φ) with ω_e < 0 is cos(|ω_e| t − φ)
             let sign = we.signum();
+            // a zero shift adds exactly 0.0: the unshifted sea's phases are unchanged to the bit
+            let advance = we.abs() * shift;
             out.waves.push(Component {
                 amplitude: a,
                 omega_radps: we.abs(),
-                phase_rad: sign * phase,
+                phase_rad: sign * phase + advance,
             });
             for (dof, cfg, list) in [
                 (Dof::Heave, &sea.heave_rao, &mut out.heave),
@@ -247,7 +250,7 @@ impl SeaMotion {
                 list.push(Component {
                     amplitude: amp * a,
                     omega_radps: we.abs(),
-                    phase_rad: sign * phase - lag,
+                    phase_rad: sign * phase - lag + advance,
                 });
             }
         }
@@ -347,6 +350,11 @@ pub struct SeaConfig {
     /// Seed of the random wave frequencies and phases (its own, so one sea can be flown through many turbulences).
     #[serde(default)]
     pub seed: u64,
+    /// Shifts the seaway in time: the motion at t is the unshifted one's at `t + time_offset_s` (each component's
+    /// phase advanced by `ω_e · time_offset_s`). A campaign draws it (`dispersion.sea_time_offset_s`) to land at a
+    /// random moment of the same sea.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub time_offset_s: f64,
     /// Heave RAO.
     #[serde(default = "default_heave_rao")]
     pub heave_rao: RaoConfig,
@@ -356,6 +364,10 @@ pub struct SeaConfig {
     /// Roll RAO.
     #[serde(default = "default_roll_rao")]
     pub roll_rao: RaoConfig,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 impl SeaConfig {

@@ -34,7 +34,16 @@ pub const FIGURE_COLUMNS: &[&str] = &[
     "max_error_m",
     "gust_max_error_m",
     "observer_rms_error_n",
+    "deck_roll_deg",
+    "deck_pitch_deg",
+    "deck_heave_rate_mps",
+    "wait_s",
+    "wave_offs",
 ];
+
+/// The column after the figures: whether the deck at touchdown was within `[landing_decision]`'s limits (`true`,
+/// `false`, or empty without a touchdown).
+pub const WITHIN_DECK_LIMITS: &str = "within_deck_limits";
 
 /// What identifies a campaign (written to `campaign.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -170,6 +179,7 @@ pub fn param_columns(gusts: usize) -> Vec<String> {
         "start_z_m",
         "mass_kg",
         "drag_scale",
+        "sea_time_offset_s",
     ] {
         c.push(k.to_string());
     }
@@ -250,6 +260,11 @@ fn apply_dispersion(
     for a in &mut s.uav.drag_area_m2 {
         *a *= drag;
     }
+    // drawn last, so that adding it left every other draw of a campaign as it was
+    let sea_shift = value("sea_time_offset_s", d.sea_time_offset_s, 0.0);
+    if let Some(sea) = s.ship.sea.as_mut() {
+        sea.time_offset_s += sea_shift;
+    }
     params.extend([
         s.wind.steady_mps[0],
         s.wind.steady_mps[1],
@@ -260,6 +275,7 @@ fn apply_dispersion(
         s.approach.start_m[2],
         s.uav.mass_kg,
         drag,
+        sea_shift,
     ]);
     (s, params)
 }
@@ -399,6 +415,8 @@ pub struct RunRow {
     pub params: Vec<f64>,
     /// Figures, in the order of [`FIGURE_COLUMNS`] (NaN where there is none, such as no touchdown).
     pub figures: Vec<f64>,
+    /// Whether the deck was within the deck limits at touchdown (`None` without a touchdown).
+    pub within_deck_limits: Option<bool>,
 }
 
 impl RunRow {
@@ -442,6 +460,11 @@ pub fn fly_run(base: &Scenario, kind: ControllerKind, campaign_seed: u64, id: us
                 s.tracking.max_error_m,
                 gust_max,
                 s.observer.as_ref().map_or(f64::NAN, |o| o.rms_error_n),
+                f(|t| t.deck_roll_deg),
+                f(|t| t.deck_pitch_deg),
+                f(|t| t.deck_heave_rate_mps),
+                s.landing_decision.wait_s,
+                s.landing_decision.wave_offs as f64,
             ];
             RunRow {
                 id,
@@ -450,6 +473,7 @@ pub fn fly_run(base: &Scenario, kind: ControllerKind, campaign_seed: u64, id: us
                 reason: s.reason.unwrap_or_default(),
                 params,
                 figures,
+                within_deck_limits: td.map(|t| t.within_deck_limits),
             }
         }
         Ok(Err(e)) => RunRow {
@@ -459,6 +483,7 @@ pub fn fly_run(base: &Scenario, kind: ControllerKind, campaign_seed: u64, id: us
             reason: e.to_string(),
             params,
             figures: nan,
+            within_deck_limits: None,
         },
         Err(p) => {
             let msg = p
@@ -472,6 +497,7 @@ pub fn fly_run(base: &Scenario, kind: ControllerKind, campaign_seed: u64, id: us
                 reason: msg.unwrap_or_else(|| "panic".into()),
                 params,
                 figures: nan,
+                within_deck_limits: None,
             }
         }
     }
@@ -491,6 +517,7 @@ pub fn csv_header(gusts: usize) -> String {
     h.extend(param_columns(gusts));
     h.push("outcome".into());
     h.extend(FIGURE_COLUMNS.iter().map(|s| s.to_string()));
+    h.push(WITHIN_DECK_LIMITS.into());
     h.push("reason".into());
     h.join(",")
 }
@@ -509,6 +536,12 @@ pub fn csv_line(row: &RunRow) -> String {
         } else {
             let _ = write!(out, ",{v}");
         }
+    }
+    match row.within_deck_limits {
+        Some(w) => {
+            let _ = write!(out, ",{w}");
+        }
+        None => out.push(','),
     }
     let _ = writeln!(out, ",{}", csv_field(&row.reason));
     out
@@ -612,11 +645,11 @@ pub fn parse_line(line: &str, gusts: usize) -> Result<RunRow, String> {
     let np = param_columns(gusts).len();
     let nf = FIGURE_COLUMNS.len();
     let f = split_csv(line.trim_end_matches('\n'));
-    if f.len() != 2 + np + 1 + nf + 1 {
+    if f.len() != 2 + np + 1 + nf + 2 {
         return Err(format!(
             "{} fields, expected {}",
             f.len(),
-            2 + np + 1 + nf + 1
+            2 + np + 1 + nf + 2
         ));
     }
     let num = |s: &str| -> Result<f64, String> {
@@ -641,13 +674,24 @@ pub fn parse_line(line: &str, gusts: usize) -> Result<RunRow, String> {
         .iter()
         .map(|s| num(s))
         .collect::<Result<_, _>>()?;
+    let within_deck_limits = match f[3 + np + nf].as_str() {
+        "" => None,
+        "true" => Some(true),
+        "false" => Some(false),
+        other => {
+            return Err(format!(
+                "{WITHIN_DECK_LIMITS} `{other}` is not true, false or empty"
+            ));
+        }
+    };
     Ok(RunRow {
         id,
         seed,
         outcome,
-        reason: f[3 + np + nf].clone(),
+        reason: f[4 + np + nf].clone(),
         params,
         figures,
+        within_deck_limits,
     })
 }
 
@@ -910,6 +954,7 @@ mod tests {
                     }
                 })
                 .collect(),
+            within_deck_limits: Some(false),
         };
         let text = rows_csv(std::slice::from_ref(&row), 2);
         let back = parse_rows(&text, 2, "x").unwrap();
@@ -918,6 +963,7 @@ mod tests {
         assert!(back[0].figures[3].is_nan());
         assert_eq!(back[0].figures[0], row.figures[0]);
         assert_eq!(back[0].reason, row.reason);
+        assert_eq!(back[0].within_deck_limits, Some(false));
         // a cut-off last line is ignored
         let cut = &text[..text.len() - 3];
         assert!(parse_rows(cut, 2, "x").unwrap().is_empty());
@@ -982,6 +1028,7 @@ mod tests {
             reason: String::new(),
             params: Vec::new(),
             figures: Vec::new(),
+            within_deck_limits: None,
         };
         for o in outcome_names() {
             assert!(c.check_row(&row(4, o)).is_ok(), "{o}");

@@ -7,14 +7,20 @@
 //!   error variance from the ψ weights.
 //! - [`DeckPredictor`]: the six channels together, fed sample by sample, forecasting 0–10 s ahead of now.
 //! - [`evaluate`]: the prediction error against the horizon over a long stretch of the sea, and its files.
+//! - [`designator`]: the landing-period designator (Energy Index, go, wave-off, give up) that tells the reference
+//!   when to descend through [`crate::reference::Vertical`]; [`config`]: its `[landing_decision]` and deck limits.
 //!
 //! The predictor never sees the sea model: it reads [`DeckSample`]s only, and a sample only once it has arrived.
 
 pub mod broadcast;
+pub mod config;
+pub mod designator;
 pub mod evaluate;
 pub mod predictor;
 
 pub use broadcast::{Broadcast, BroadcastSettings, DeckSample};
+pub use config::{DecisionKind, LandingDecisionConfig};
+pub use designator::{DecisionEvent, DecisionEventKind, DecisionRecord, Designator};
 pub use evaluate::{Evaluation, EvaluationOptions, evaluate_scenario, write_evaluation};
 pub use predictor::{ArModel, ArPredictor, ArSettings, Forecast, burg_aic};
 

@@ -286,7 +286,7 @@ pub fn column_names() -> impl Iterator<Item = &'static str> {
 impl Sim {
     pub(super) fn record(&mut self, uav: BodyState) {
         let t = self.time_s();
-        let r = self.reference.at(t);
+        let r = self.reference.at_with(t, &self.vertical());
         let st = self.ship.state(t);
         let (yaw, pitch, roll) = uav.world_from_body.to_euler(EulerRot::ZYX);
         let normal = st.world_from_ship * DVec3::Z;

@@ -12,7 +12,8 @@
 //! channels, kept as [`Telemetry`] beside the samples (one row per sample).
 
 use crate::control::{self, ControlInput, ControlOutput, Controller};
-use crate::reference::{RefState, Reference};
+use crate::deck::{DecisionKind, DecisionRecord, Designator};
+use crate::reference::{RefState, Reference, Vertical};
 use crate::scenario::{ControllerKind, Scenario, VehicleKind};
 use crate::ship::ShipMotion;
 use crate::vehicle::{AirData, DeckUnder, Multirotor, PointForce, UavParams, VehicleModel};
@@ -93,6 +94,8 @@ pub struct Run {
     pub nominal_touchdown_s: f64,
     /// End of the glide slope.
     pub glide_end_s: f64,
+    /// What the landing decision did (`landing_decision.kind = "quiescent"`), or `None`.
+    pub decision: Option<DecisionRecord>,
 }
 
 impl Run {
@@ -182,6 +185,7 @@ pub struct Sim {
     params: UavParams,
     ship: ShipMotion,
     reference: Reference,
+    designator: Option<Designator>,
     wind: WindField,
     controller: Box<dyn Controller>,
     vehicle: Box<dyn VehicleModel>,
@@ -256,6 +260,8 @@ impl Sim {
         let params = UavParams::from_config(&s.uav);
         let ship = ShipMotion::new(&s.ship, s.nominal_touchdown_s());
         let reference = Reference::new(&s, &ship);
+        let designator = (s.landing_decision.kind == DecisionKind::Quiescent)
+            .then(|| Designator::new(&s.landing_decision, &ship, &reference, s.simulation.seed));
         let wind = WindField::for_scenario(&s, &ship);
         let dt_s = 1.0 / s.simulation.physics_rate_hz;
         let steps_per_control = s.steps_per_control() as u64;
@@ -352,7 +358,12 @@ impl Sim {
         // The log is reserved for the nominal flight (touchdown, then `post_touchdown_s`, and a second of margin),
         // not for `end_time_s`: a 10 kHz log over an hour would reserve 13 GB for a landing that ends after a minute.
         // A longer flight grows the buffer, up to [`MAX_LOG_SAMPLES`], where the run ends with its reason.
-        let nominal_s = (s.nominal_touchdown_s() + s.simulation.post_touchdown_s + 1.0)
+        let wait_s = if designator.is_some() {
+            s.landing_decision.max_wait_s
+        } else {
+            0.0
+        };
+        let nominal_s = (s.nominal_touchdown_s() + wait_s + s.simulation.post_touchdown_s + 1.0)
             .min(s.simulation.end_time_s);
         let capacity =
             ((nominal_s * s.simulation.log_rate_hz).ceil() as usize + 4).min(MAX_LOG_SAMPLES);
@@ -361,6 +372,7 @@ impl Sim {
             params,
             ship,
             reference,
+            designator,
             wind,
             controller,
             vehicle,
@@ -409,6 +421,18 @@ impl Sim {
         );
         sim.record(uav);
         Ok(sim)
+    }
+
+    /// The vertical plan of the reference now: the landing decision's, or the scheduled descent.
+    pub fn vertical(&self) -> Vertical {
+        self.designator
+            .as_ref()
+            .map_or(Vertical::Scheduled, |d| d.vertical())
+    }
+
+    /// The landing decision's designator (`landing_decision.kind = "quiescent"`).
+    pub fn designator(&self) -> Option<&Designator> {
+        self.designator.as_ref()
     }
 
     /// Current simulated time.
@@ -484,7 +508,19 @@ impl Sim {
             };
             self.applied_sum_n = DVec3::ZERO;
             self.applied_count = 0;
-            self.last_ref = self.reference.at(t);
+            // the landing decision acts on the reference only through its vertical plan
+            let vertical = match &mut self.designator {
+                Some(d) if self.mode == Mode::Approach => {
+                    if let Some(why) = d.update(t, &self.ship, &self.reference) {
+                        self.record_and_end(uav, Outcome::WavedOff, why);
+                        return;
+                    }
+                    d.vertical()
+                }
+                Some(d) => d.vertical(),
+                None => Vertical::Scheduled,
+            };
+            self.last_ref = self.reference.at_with(t, &vertical);
             if self.mode == Mode::Approach {
                 let err = (uav.position_m - self.last_ref.jet.p).length();
                 // written so that a NaN error counts as diverged
@@ -790,6 +826,7 @@ impl Sim {
             gusts: self.wind.gusts().to_vec(),
             nominal_touchdown_s: self.reference.touchdown_s(),
             glide_end_s: self.reference.glide_end_s(),
+            decision: self.designator.as_ref().map(|d| d.record(self.time_s())),
             samples: self.samples,
             telemetry: self.telemetry,
             vehicle_telemetry: self.vehicle_telemetry,

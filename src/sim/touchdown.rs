@@ -34,6 +34,9 @@ pub enum Outcome {
     Diverged,
     /// No contact by `simulation.end_time_s`.
     Timeout,
+    /// The landing decision (`landing_decision.kind = "quiescent"`) found no quiescent window of the deck within
+    /// `landing_decision.max_wait_s`: the UAV stays clear of the deck.
+    WavedOff,
 }
 
 impl Outcome {
@@ -47,11 +50,12 @@ impl Outcome {
             Outcome::Crashed => "crashed",
             Outcome::Diverged => "diverged",
             Outcome::Timeout => "timeout",
+            Outcome::WavedOff => "waved_off",
         }
     }
 
     /// All outcomes, in order of report tables.
-    pub const ALL: [Outcome; 7] = [
+    pub const ALL: [Outcome; 8] = [
         Outcome::Landed,
         Outcome::HardLanding,
         Outcome::TippedOver,
@@ -59,6 +63,7 @@ impl Outcome {
         Outcome::Crashed,
         Outcome::Diverged,
         Outcome::Timeout,
+        Outcome::WavedOff,
     ];
 }
 
@@ -81,6 +86,14 @@ pub struct Touchdown {
     pub relative_roll_deg: f64,
     /// Pitch relative to the deck.
     pub relative_pitch_deg: f64,
+    /// The deck's roll at first contact (positive starboard down).
+    pub deck_roll_deg: f64,
+    /// The deck's pitch at first contact (positive bow down).
+    pub deck_pitch_deg: f64,
+    /// The vertical velocity of the deck target at first contact (up positive).
+    pub deck_heave_rate_mps: f64,
+    /// Whether those three were within `[landing_decision]`'s deck limits.
+    pub within_deck_limits: bool,
     /// Whether rapier had reported a collision-start event between the UAV and the ship by the step of first contact:
     /// an independent check of the contact found in the narrow phase's manifolds, which decides the touchdown.
     pub contact_event: bool,
@@ -150,6 +163,14 @@ impl Sim {
             relative_speed_mps: tangential.length(),
             relative_roll_deg: roll.to_degrees(),
             relative_pitch_deg: pitch.to_degrees(),
+            deck_roll_deg: st.roll_rad.to_degrees(),
+            deck_pitch_deg: st.pitch_rad.to_degrees(),
+            deck_heave_rate_mps: st.target.v.z,
+            within_deck_limits: self.scenario.landing_decision.within_limits(
+                st.roll_rad.to_degrees(),
+                st.pitch_rad.to_degrees(),
+                st.target.v.z,
+            ),
             contact_event: self.world.contact_event_seen(),
             deck_velocity_rapier_mps: deck_v_rapier,
             deck_velocity_analytic_mps: deck_v_analytic,
