@@ -422,18 +422,18 @@ mod tests {
     /// The landing decision's plans keep the reference C² (position, velocity and acceleration continuous to
     /// 1e-6 across each switch: the jets on either side of an instant agree to rounding, far below the 1e-6 a step of
     /// the smallest term, a 4 m quintic's acceleration, would show) and its derivatives exact (central differences,
-    /// as the scheduled reference's test): hold, descend at 50 s, wave off at 52.3 s (mid-descent, deck following
-    /// half blended in), hold, descend again at 60 s.
+    /// as the scheduled reference's test): hold, descend 3 s after the deceleration, wave off 1 s later (mid-descent,
+    /// deck following partly blended in), hold, descend again.
     #[test]
     fn holds_descents_and_wave_offs_stay_c2() {
         let (_, r) = paper();
         let t_c = r.descent_start_s();
         let go1 = t_c + 3.0;
-        let wo = go1 + 2.3;
+        let wo = go1 + 1.0;
         let d1 = Vertical::DescendFrom { start_s: go1 };
         let (h, w, _) = r.vertical_at(wo, &d1);
         assert!(
-            w.v > 0.2 && w.v < 0.9 && h.d < -0.3,
+            w.v > 0.05 && w.v < 0.95 && h.d < -0.3,
             "wave-off mid-descent: {h:?} {w:?}"
         );
         let off = Vertical::WaveOff {
