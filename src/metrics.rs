@@ -99,8 +99,8 @@ pub struct NavigationSummary {
     /// Mean normalised estimation error squared of position, velocity and attitude (9 degrees of freedom: a
     /// consistent filter averages 9).
     pub nees_mean: f64,
-    /// RMS error of the UAV's position relative to the deck target (estimate against truth) over the last 10 s
-    /// before contact: what the landing is flown on.
+    /// RMS error of the UAV's position relative to the deck target (estimate against truth) over the last 2 s
+    /// before contact: what the touchdown is flown on.
     pub relative_rms_position_error_m: f64,
 }
 
@@ -247,7 +247,7 @@ fn navigation_summary(run: &Run, approach: &[Sample]) -> Option<NavigationSummar
     let last: Vec<f64> = approach
         .iter()
         .enumerate()
-        .filter(|(_, s)| s.t_s >= end_s - 10.0)
+        .filter(|(_, s)| s.t_s >= end_s - 2.0)
         .map(rel)
         .filter(|v| v.is_finite())
         .collect();

@@ -69,11 +69,13 @@ fn ar2_k_step_error_matches_theory() {
             100.0 * rel
         );
     }
-    // and the model's own forecast variance (fitted ψ weights) agrees with the theory as closely
+    // and the model's own forecast variance (one fit's ψ weights) agrees with the theory: that single fit's σ̂_e²
+    // from 4000 samples scatters by 2.2 % and its φ̂ move the ψ sum at k = 10 by about as much, so 10 % is 3σ of
+    // the fit, while a wrong ψ recursion (φ₂ dropped: ψ_j = 1.5ʲ) is off by a factor of hundreds
     let fc = p.forecast(0.0, k_max).unwrap();
     let theory10 = sigma_e * sigma_e * acc;
     assert!(
-        (fc.var[k_max] / theory10 - 1.0).abs() < 0.06,
+        (fc.var[k_max] / theory10 - 1.0).abs() < 0.10,
         "model variance at k = 10: {} vs {theory10}",
         fc.var[k_max]
     );

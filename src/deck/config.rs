@@ -198,7 +198,12 @@ impl LandingDecisionConfig {
                 ),
             });
         }
-        if self.commit_s.is_finite() && descent_s.is_finite() && self.commit_s >= descent_s {
+        // only a quiescent decision waves off; with `none` the commit time is unused (a short descent is fine)
+        if self.kind == DecisionKind::Quiescent
+            && self.commit_s.is_finite()
+            && descent_s.is_finite()
+            && self.commit_s >= descent_s
+        {
             errors.push(FieldError {
                 path: "landing_decision.commit_s".into(),
                 value: format!("{}", self.commit_s),
