@@ -539,6 +539,7 @@ fn exit_now(code: i32) -> ! {
 /// Gives Mesa and wgpu a private runtime folder when `XDG_RUNTIME_DIR` is unset (Mesa prints an error line without
 /// one): `shipland-runtime-UID` in the temporary folder, made with mode 0700, or one of this process if that name is
 /// taken by something else. Called before any thread starts and before wgpu is used.
+#[cfg(feature = "render")]
 fn ensure_runtime_dir() {
     if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|v| !v.is_empty()) {
         return;
