@@ -11,7 +11,7 @@
 //! wander over 120 s, 0.05/0.05/0.1 m/s; about 1.5 m horizontal, the u-blox M8/M9 class) and `rtk` (σ 0.01/0.01/0.02
 //! m white, 0.005/0.005/0.01 m wander, 0.02/0.02/0.04 m/s; the ~2 cm of an RTK fix).
 
-use super::{check_latency, check_probability, check_rate, check_sigmas, gauss_markov};
+use super::{Wander, check_latency, check_probability, check_rate, check_sigmas, normal3};
 use crate::rng::Rng;
 use crate::scenario::Checker;
 use glam::DVec3;
@@ -127,11 +127,10 @@ pub struct Gnss {
     rng: Rng,
     position_sigma_m: DVec3,
     bias_sigma_m: DVec3,
-    bias_tau_s: f64,
     velocity_sigma_mps: DVec3,
     period_s: f64,
     dropout: f64,
-    bias_m: DVec3,
+    wander: Wander,
     /// Latency of its fixes.
     pub latency_s: f64,
 }
@@ -141,16 +140,15 @@ impl Gnss {
     pub fn new(config: &GnssConfig, mut rng: Rng) -> Gnss {
         let (p, b, v, tau) = config.sigmas();
         let b = DVec3::from_array(b);
-        let bias_m = DVec3::new(rng.normal(), rng.normal(), rng.normal()) * b;
+        let wander = Wander::new(b, tau, &mut rng);
         Gnss {
             rng,
             position_sigma_m: DVec3::from_array(p),
             bias_sigma_m: b,
-            bias_tau_s: tau,
             velocity_sigma_mps: DVec3::from_array(v),
             period_s: 1.0 / config.rate_hz,
             dropout: config.dropout_probability,
-            bias_m,
+            wander,
             latency_s: config.latency_s,
         }
     }
@@ -166,20 +164,12 @@ impl Gnss {
     /// never shifts the noise of later fixes.
     pub fn sample(&mut self, t_s: f64, position_m: DVec3, velocity_mps: DVec3) -> Option<GnssFix> {
         let r = &mut self.rng;
-        let np = DVec3::new(r.normal(), r.normal(), r.normal());
-        let nv = DVec3::new(r.normal(), r.normal(), r.normal());
-        let nb = DVec3::new(r.normal(), r.normal(), r.normal());
+        let np = normal3(r);
+        let nv = normal3(r);
+        let nb = normal3(r);
         let lost = r.uniform() < self.dropout;
-        let b = self.bias_m;
-        for i in 0..3 {
-            self.bias_m[i] = gauss_markov(
-                b[i],
-                self.bias_sigma_m[i],
-                self.bias_tau_s,
-                self.period_s,
-                nb[i],
-            );
-        }
+        let b = self.wander.value_m;
+        self.wander.step(self.period_s, nb);
         if lost {
             return None;
         }

@@ -14,7 +14,7 @@
 //! The Allan deviation of a static record is then `N/√τ` at short cluster times and `K √(τ/3)` at long ones
 //! (IEEE Std 952, Annex C), which `tests/navigation.rs` checks.
 
-use super::{check_rate, check_sigmas};
+use super::{check_rate, check_sigmas, normal3};
 use crate::rng::Rng;
 use crate::scenario::Checker;
 use glam::{DQuat, DVec3};
@@ -108,10 +108,6 @@ pub struct Imu {
     last_velocity_mps: DVec3,
     last_world_from_body: DQuat,
     started: bool,
-}
-
-fn normal3(rng: &mut Rng) -> DVec3 {
-    DVec3::new(rng.normal(), rng.normal(), rng.normal())
 }
 
 impl Imu {

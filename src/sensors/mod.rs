@@ -134,12 +134,41 @@ pub fn steps_per_sample(physics_rate_hz: f64, rate_hz: f64) -> u64 {
     ((physics_rate_hz / rate_hz).round() as u64).max(1)
 }
 
-/// One step of a first-order Gauss–Markov process of standard deviation `sigma` and time constant `tau_s` over `dt_s`
-/// (exact discretisation: `x ← e^{−dt/τ} x + σ √(1 − e^{−2dt/τ}) n`); a zero σ or τ gives 0.
-pub(crate) fn gauss_markov(x: f64, sigma: f64, tau_s: f64, dt_s: f64, n: f64) -> f64 {
-    if sigma == 0.0 || tau_s <= 0.0 {
-        return 0.0;
+/// Three independent standard normal draws (x, y, z in that order).
+pub(crate) fn normal3(rng: &mut crate::rng::Rng) -> glam::DVec3 {
+    glam::DVec3::new(rng.normal(), rng.normal(), rng.normal())
+}
+
+/// A receiver's slowly wandering error per axis: a first-order Gauss–Markov process of σ `sigma_m` and time constant
+/// `tau_s`, stepped by its exact discretisation `x ← e^{−dt/τ} x + σ √(1 − e^{−2dt/τ}) n` (a zero σ stays 0).
+#[derive(Debug, Clone)]
+pub(crate) struct Wander {
+    sigma_m: glam::DVec3,
+    tau_s: f64,
+    /// The error now.
+    pub(crate) value_m: glam::DVec3,
+}
+
+impl Wander {
+    /// A wander started at a draw from its stationary distribution.
+    pub(crate) fn new(sigma_m: glam::DVec3, tau_s: f64, rng: &mut crate::rng::Rng) -> Wander {
+        Wander {
+            value_m: normal3(rng) * sigma_m,
+            sigma_m,
+            tau_s,
+        }
     }
-    let phi = (-dt_s / tau_s).exp();
-    phi * x + sigma * (1.0 - phi * phi).sqrt() * n
+
+    /// One step of `dt_s` driven by the standard normals `n`.
+    pub(crate) fn step(&mut self, dt_s: f64, n: glam::DVec3) {
+        for i in 0..3 {
+            let sigma = self.sigma_m[i];
+            self.value_m[i] = if sigma == 0.0 || self.tau_s <= 0.0 {
+                0.0
+            } else {
+                let phi = (-dt_s / self.tau_s).exp();
+                phi * self.value_m[i] + sigma * (1.0 - phi * phi).sqrt() * n[i]
+            };
+        }
+    }
 }

@@ -6,7 +6,7 @@
 //! the rates have white noise (an MRU's typical figures are the defaults: 0.02° roll and pitch, 5 cm heave).
 //! Packets are lost with probability `packet_loss`, and arrive `latency_s` after the time they are valid at.
 
-use super::{check_latency, check_probability, check_rate, check_sigmas, gauss_markov};
+use super::{Wander, check_latency, check_probability, check_rate, check_sigmas, normal3};
 use crate::rng::Rng;
 use crate::scenario::Checker;
 use crate::ship::ShipMotion;
@@ -138,7 +138,7 @@ pub struct ShipBroadcast {
     config: ShipBroadcastConfig,
     rng: Rng,
     period_s: f64,
-    bias_m: DVec3,
+    wander: Wander,
     /// Latency of its messages.
     pub latency_s: f64,
 }
@@ -146,43 +146,31 @@ pub struct ShipBroadcast {
 impl ShipBroadcast {
     /// A transmitter of `config` drawing from `rng`.
     pub fn new(config: &ShipBroadcastConfig, mut rng: Rng) -> ShipBroadcast {
-        let b = DVec3::from_array(config.bias_sigma_m);
-        let bias_m = DVec3::new(rng.normal(), rng.normal(), rng.normal()) * b;
+        let wander = Wander::new(
+            DVec3::from_array(config.bias_sigma_m),
+            config.bias_time_constant_s,
+            &mut rng,
+        );
         ShipBroadcast {
             period_s: 1.0 / config.rate_hz,
             latency_s: config.latency_s,
             config: config.clone(),
             rng,
-            bias_m,
+            wander,
         }
-    }
-
-    /// The σ of the target position's total error per axis (white and wander).
-    pub fn total_position_sigma_m(&self) -> DVec3 {
-        let p = DVec3::from_array(self.config.position_sigma_m);
-        let b = DVec3::from_array(self.config.bias_sigma_m);
-        (p * p + b * b).powf(0.5)
     }
 
     /// The message valid at `t_s`, or `None` when the packet is lost (the draws are made either way).
     pub fn sample(&mut self, t_s: f64, ship: &ShipMotion) -> Option<ShipMessage> {
         let c = &self.config;
         let r = &mut self.rng;
-        let np = DVec3::new(r.normal(), r.normal(), r.normal());
-        let nv = DVec3::new(r.normal(), r.normal(), r.normal());
-        let nb = DVec3::new(r.normal(), r.normal(), r.normal());
+        let np = normal3(r);
+        let nv = normal3(r);
+        let nb = normal3(r);
         let n: [f64; 6] = std::array::from_fn(|_| r.normal());
         let lost = r.uniform() < c.packet_loss;
-        let b = self.bias_m;
-        for i in 0..3 {
-            self.bias_m[i] = gauss_markov(
-                b[i],
-                c.bias_sigma_m[i],
-                c.bias_time_constant_s,
-                self.period_s,
-                nb[i],
-            );
-        }
+        let b = self.wander.value_m;
+        self.wander.step(self.period_s, nb);
         if lost {
             return None;
         }

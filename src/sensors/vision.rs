@@ -7,7 +7,7 @@
 //! probability `dropout_probability` (glare, spray, the marker occluded), and arrives `latency_s` after the instant
 //! it was exposed.
 
-use super::{check_latency, check_probability, check_rate, check_sigmas};
+use super::{check_latency, check_probability, check_rate, check_sigmas, normal3};
 use crate::rng::Rng;
 use crate::scenario::Checker;
 use crate::ship::ShipState;
@@ -126,8 +126,8 @@ impl Vision {
         ship: &ShipState,
     ) -> Option<VisionFix> {
         let r = &mut self.rng;
-        let n = DVec3::new(r.normal(), r.normal(), r.normal());
-        let na = DVec3::new(r.normal(), r.normal(), r.normal());
+        let n = normal3(r);
+        let na = normal3(r);
         let lost = r.uniform() < self.config.dropout_probability;
         let rel_body = world_from_body.inverse() * (ship.target.p - position_m);
         let range = rel_body.length();

@@ -599,18 +599,17 @@ impl Sim {
             density_kgpm3: self.scenario.simulation.air_density_kgpm3,
             deck: now_ship.map(|st| self.deck_under(&st)),
         };
-        if let Some(n) = &self.nav {
-            let e = n.estimate();
+        let estimate = self.nav.as_ref().map(Navigator::estimate);
+        if let Some(e) = &estimate {
             self.vehicle
                 .sense_attitude(e.world_from_body, e.angvel_body_radps);
         }
         let out = self.vehicle.step(&uav, &air);
-        self.applied_sum_n += match &self.nav {
+        self.applied_sum_n += match &estimate {
             // the propulsion measured in the body frame (rotor speeds), turned by the attitude the flight computer
             // believes
-            Some(n) => {
-                n.estimate().world_from_body
-                    * (uav.world_from_body.inverse() * out.measured_propulsion_n)
+            Some(e) => {
+                e.world_from_body * (uav.world_from_body.inverse() * out.measured_propulsion_n)
             }
             None => out.measured_propulsion_n,
         };
