@@ -25,6 +25,7 @@ pub mod app;
 pub mod batch;
 pub mod control;
 pub mod deck;
+#[cfg(feature = "plots")]
 pub mod envplot;
 pub mod jet;
 pub mod mcap_log;
@@ -37,6 +38,7 @@ pub mod psd;
 pub mod reference;
 #[cfg(feature = "render")]
 pub mod render;
+#[cfg(feature = "plots")]
 pub mod report;
 pub mod rng;
 pub mod scenario;

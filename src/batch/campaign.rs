@@ -16,10 +16,9 @@ use super::{
 };
 use crate::output::{self, OutDir, OutputError, stderr_line};
 use crate::scenario::{ControllerKind, Scenario};
-use crate::ship::ShipGeometry;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -98,6 +97,16 @@ pub struct Options<'a> {
     pub interrupt: &'a AtomicBool,
     /// Show progress on stderr.
     pub progress: bool,
+}
+
+/// The progress bar's stand-in where the crate is built without `progress`: lines on stderr only.
+#[cfg(not(feature = "progress"))]
+struct NoBar;
+
+#[cfg(not(feature = "progress"))]
+impl NoBar {
+    fn inc(&self, _: u64) {}
+    fn finish_and_clear(&self) {}
 }
 
 /// What a campaign gave.
@@ -346,6 +355,7 @@ pub fn write_result(
     let mut json = serde_json::to_string_pretty(&agg).expect("an aggregate always serialises");
     json.push('\n');
     output::write_atomic(&dir.join("aggregate.json"), json.as_bytes())?;
+    #[cfg(feature = "plots")]
     let title = format!(
         "{} touchdowns, {}: {:.1} % landed",
         rows.iter()
@@ -354,10 +364,11 @@ pub fn write_result(
         campaign.controller,
         100.0 * agg.success_rate
     );
+    #[cfg(feature = "plots")]
     super::plot::dispersion_png(
         &dir.join("dispersion.png"),
         rows,
-        &ShipGeometry::new(&scenario.ship),
+        &crate::ship::ShipGeometry::new(&scenario.ship),
         &title,
     )?;
     write_campaign(dir, campaign)?;
@@ -475,7 +486,10 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
         ));
     }
     let finished = AtomicUsize::new(0);
-    let bar = (opts.progress && std::io::stderr().is_terminal()).then(|| {
+    #[cfg(not(feature = "progress"))]
+    let bar: Option<NoBar> = None;
+    #[cfg(feature = "progress")]
+    let bar = (opts.progress && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template(

@@ -7,7 +7,9 @@
 //! gives the same `aggregate.json` bytes as the unsharded campaign.
 
 pub mod campaign;
+#[cfg(feature = "plots")]
 pub mod plot;
+#[cfg(feature = "plots")]
 pub mod sweep;
 
 use crate::metrics;

@@ -15,12 +15,14 @@
 pub mod broadcast;
 pub mod config;
 pub mod designator;
+#[cfg(feature = "plots")]
 pub mod evaluate;
 pub mod predictor;
 
 pub use broadcast::{Broadcast, BroadcastSettings, DeckSample};
 pub use config::{DecisionKind, LandingDecisionConfig};
 pub use designator::{DecisionEvent, DecisionEventKind, DecisionRecord, Designator};
+#[cfg(feature = "plots")]
 pub use evaluate::{Evaluation, EvaluationOptions, evaluate_scenario, write_evaluation};
 pub use predictor::{ArModel, ArPredictor, ArSettings, Forecast, burg_aic};
 
