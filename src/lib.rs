@@ -27,6 +27,7 @@ pub mod control;
 pub mod deck;
 #[cfg(feature = "plots")]
 pub mod envplot;
+pub mod gym;
 pub mod jet;
 pub mod mcap_log;
 pub mod metrics;

@@ -2,7 +2,7 @@
 //! renamed, so a reader never sees a half-written file.
 
 use crate::metrics::Summary;
-use crate::sim::{COLUMNS, Format, Sample, Source, Telemetry, column, column_names};
+use crate::sim::{COLUMNS, Format, Sample, Source, Telemetry, column};
 use std::fmt::Write as _;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -288,21 +288,31 @@ pub fn trajectory_csv(samples: &[Sample], telemetry: &Telemetry) -> String {
     trajectory_csv_with(samples, &[telemetry])
 }
 
-/// The samples as CSV text with the telemetry `blocks` beside them (each with one row per sample: the controller's,
-/// and later a vehicle's): the fixed columns of [`COLUMNS`] first, the well-known channels in theirs (from the first
-/// block that declares them, zero where none does), then every other channel, block by block, in declared order.
-pub fn trajectory_csv_with(samples: &[Sample], blocks: &[&Telemetry]) -> String {
-    /// A resolved column: where its value is found for a row.
-    #[derive(Clone, Copy)]
-    enum Cell {
-        Fixed6(fn(&Sample) -> f64),
-        Integer(fn(&Sample) -> f64),
-        Channel(usize, usize),
-        Zero,
+/// A resolved column of `trajectory.csv`: where its value is found for a row.
+#[derive(Clone, Copy)]
+enum Cell {
+    Fixed6(fn(&Sample) -> f64),
+    Integer(fn(&Sample) -> f64),
+    Channel(usize, usize),
+    Zero,
+}
+
+impl Cell {
+    fn value(self, s: &Sample, row: usize, blocks: &[&Telemetry]) -> f64 {
+        match self {
+            Cell::Fixed6(get) | Cell::Integer(get) => get(s),
+            Cell::Channel(b, k) => blocks[b].value(row, k),
+            Cell::Zero => 0.0,
+        }
     }
-    let cells: Vec<Cell> = COLUMNS
-        .iter()
-        .map(|c| match (c.source, c.format) {
+}
+
+/// The columns of `trajectory.csv` for the telemetry `blocks`, with their names: the fixed columns of [`COLUMNS`]
+/// first, the well-known channels in theirs (from the first block that declares them, zero where none does), then
+/// every other channel, block by block, in declared order.
+fn layout<'a>(blocks: &[&'a Telemetry]) -> Vec<(&'a str, Cell)> {
+    let fixed = COLUMNS.iter().map(|c| {
+        let cell = match (c.source, c.format) {
             (Source::Sample(get), Format::Fixed6) => Cell::Fixed6(get),
             (Source::Sample(get), Format::Integer) => Cell::Integer(get),
             (Source::Channel, _) => blocks
@@ -310,26 +320,26 @@ pub fn trajectory_csv_with(samples: &[Sample], blocks: &[&Telemetry]) -> String 
                 .enumerate()
                 .find_map(|(b, t)| t.index(c.name).map(|k| Cell::Channel(b, k)))
                 .unwrap_or(Cell::Zero),
-        })
-        .collect();
-    let extra: Vec<(usize, usize)> = blocks
-        .iter()
-        .enumerate()
-        .flat_map(|(b, t)| {
-            (0..t.width())
-                .filter(move |&k| {
-                    column(&t.names()[k]).is_none_or(|c| !matches!(c.source, Source::Channel))
-                })
-                .map(move |k| (b, k))
-        })
-        .collect();
-    let mut out = String::with_capacity(64 + samples.len() * (cells.len() + extra.len()) * 12);
-    let extra_names = extra.iter().map(|&(b, k)| blocks[b].names()[k].as_str());
-    for (i, name) in column_names()
-        .map(|n| n as &str)
-        .chain(extra_names)
-        .enumerate()
-    {
+        };
+        (c.name, cell)
+    });
+    let extra = blocks.iter().enumerate().flat_map(|(b, t)| {
+        (0..t.width())
+            .filter(move |&k| {
+                column(&t.names()[k]).is_none_or(|c| !matches!(c.source, Source::Channel))
+            })
+            .map(move |k| (t.names()[k].as_str(), Cell::Channel(b, k)))
+    });
+    fixed.chain(extra).collect()
+}
+
+/// The samples as CSV text with the telemetry `blocks` beside them (each with one row per sample: the controller's,
+/// and later a vehicle's): the fixed columns of [`COLUMNS`] first, the well-known channels in theirs (from the first
+/// block that declares them, zero where none does), then every other channel, block by block, in declared order.
+pub fn trajectory_csv_with(samples: &[Sample], blocks: &[&Telemetry]) -> String {
+    let columns = layout(blocks);
+    let mut out = String::with_capacity(64 + samples.len() * columns.len() * 12);
+    for (i, (name, _)) in columns.iter().enumerate() {
         if i > 0 {
             out.push(',');
         }
@@ -337,24 +347,34 @@ pub fn trajectory_csv_with(samples: &[Sample], blocks: &[&Telemetry]) -> String 
     }
     out.push('\n');
     for (row, s) in samples.iter().enumerate() {
-        for (i, cell) in cells.iter().enumerate() {
+        for (i, &(_, cell)) in columns.iter().enumerate() {
             if i > 0 {
                 out.push(',');
             }
-            match *cell {
-                Cell::Fixed6(get) => push_fixed6(&mut out, get(s)),
+            match cell {
                 Cell::Integer(get) => push_u64(&mut out, get(s) as u64, 1),
-                Cell::Channel(b, k) => push_fixed6(&mut out, blocks[b].value(row, k)),
-                Cell::Zero => push_fixed6(&mut out, 0.0),
+                _ => push_fixed6(&mut out, cell.value(s, row, blocks)),
             }
-        }
-        for &(b, k) in &extra {
-            out.push(',');
-            push_fixed6(&mut out, blocks[b].value(row, k));
         }
         out.push('\n');
     }
     out
+}
+
+/// The columns of `trajectory.csv` as numbers, each with its name and one value per sample, in the CSV's order
+/// ([`trajectory_csv_with`]): the values themselves, not rounded to the CSV's six decimals (integers as `f64`).
+pub fn trajectory_columns(samples: &[Sample], blocks: &[&Telemetry]) -> Vec<(String, Vec<f64>)> {
+    layout(blocks)
+        .into_iter()
+        .map(|(name, cell)| {
+            let values = samples
+                .iter()
+                .enumerate()
+                .map(|(row, s)| cell.value(s, row, blocks))
+                .collect();
+            (name.to_string(), values)
+        })
+        .collect()
 }
 
 /// The summary as pretty JSON.

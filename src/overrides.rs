@@ -153,6 +153,20 @@ impl Override {
         })
     }
 
+    /// The override of the value at `path` (such as `wind.gusts[1].peak_mps`) with a TOML `value` a program made
+    /// (the Python bindings' `Scenario.set`): checked, applied and reported as `--set PATH=VALUE` would be.
+    pub fn with_value(path: &str, value: Value) -> Result<Override, OverrideError> {
+        let text = format!("{}={value}", path.trim());
+        Ok(Override {
+            path: parse_path(path.trim()).map_err(|message| OverrideError {
+                text: text.clone(),
+                message,
+            })?,
+            value,
+            text,
+        })
+    }
+
     /// Sets the value in `doc`, making missing tables on the way.
     pub fn apply(&self, doc: &mut Table) -> Result<(), OverrideError> {
         let err = |message: String| OverrideError {

@@ -581,6 +581,36 @@ pub fn run(opts: &Options) -> Result<Outcome, BatchError> {
     })
 }
 
+/// One part of a campaign handed to [`merge_parts`]: its `campaign.json` and its rows, with where each came from
+/// (for messages).
+pub struct Part {
+    /// The part's campaign (a shard's, or the whole campaign's).
+    pub campaign: Campaign,
+    /// Where the campaign was read from (`DIR/campaign.json`, or a worker's task).
+    pub campaign_origin: String,
+    /// Its rows as `runs.csv` text.
+    pub rows_csv: String,
+    /// Where the rows were read from (`DIR/runs.csv`, or a worker's task).
+    pub rows_origin: String,
+}
+
+/// Flies the runs of `campaign`'s part (a shard's ids, or all of them) one after another in this thread and returns
+/// them as `runs.csv` text: the unit of work a distributed campaign hands a worker. The rows are those
+/// [`run`] writes for the same campaign, since each depends on the campaign seed and its id alone.
+pub fn fly_part(
+    scenario: &Scenario,
+    controller: ControllerKind,
+    campaign: &Campaign,
+) -> Result<String, BatchError> {
+    campaign.check().map_err(BatchError::Invalid)?;
+    super::check_dispersion(scenario).map_err(BatchError::Invalid)?;
+    let rows: Vec<RunRow> = campaign
+        .ids()
+        .map(|id| fly_run(scenario, controller, campaign.seed, id))
+        .collect();
+    Ok(rows_csv(&rows, scenario.wind.gusts.len()))
+}
+
 /// Merges shard folders into one result in `out`, identical to the unsharded campaign's. Every row must belong to
 /// its shard (run id in the shard's range, its seed, a known outcome); a problem names the file and line.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
@@ -589,38 +619,64 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
             "batch-merge needs at least one shard folder".into(),
         ));
     }
-    let mut base: Option<(Campaign, Scenario)> = None;
-    let mut rows: BTreeMap<usize, RunRow> = BTreeMap::new();
+    let mut parts = Vec::with_capacity(dirs.len());
     for d in dirs {
-        let (c, path) = read_campaign(d)?;
-        let scenario = Scenario::from_toml_str(
-            &c.scenario_toml,
-            &format!("{} (scenario_toml)", path.display()),
-        )
-        .map_err(|e| BatchError::Invalid(e.to_string()))?;
-        if let Some((b, _)) = &base
-            && (b.runs, b.seed, &b.controller, &b.scenario_toml)
-                != (c.runs, c.seed, &c.controller, &c.scenario_toml)
+        let (campaign, path) = read_campaign(d)?;
+        let csv = d.join("runs.csv");
+        let rows_csv = std::fs::read_to_string(&csv)
+            .map_err(|e| BatchError::Invalid(format!("cannot read {}: {e}", csv.display())))?;
+        parts.push(Part {
+            campaign,
+            campaign_origin: path.display().to_string(),
+            rows_csv,
+            rows_origin: csv.display().to_string(),
+        });
+    }
+    let names: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+    merge_parts(&parts, &names, out)
+}
+
+/// Merges the parts of one campaign (read from shard folders, or returned by workers) into one result in `out`,
+/// identical to the unsharded campaign's; `names[i]` names part i in messages. Every row must belong to its part
+/// (run id in the part's range, its seed, a known outcome); a problem names the part and line.
+pub fn merge_parts(parts: &[Part], names: &[String], out: &Path) -> Result<Aggregate, BatchError> {
+    let Some(first) = parts.first() else {
+        return Err(BatchError::Invalid("a merge needs at least one part".into()));
+    };
+    let mut rows: BTreeMap<usize, RunRow> = BTreeMap::new();
+    let scenario = Scenario::from_toml_str(
+        &first.campaign.scenario_toml,
+        &format!("{} (scenario_toml)", first.campaign_origin),
+    )
+    .map_err(|e| BatchError::Invalid(e.to_string()))?;
+    let gusts = scenario.wind.gusts.len();
+    for (i, p) in parts.iter().enumerate() {
+        let (b, c) = (&first.campaign, &p.campaign);
+        c.check()
+            .map_err(|e| BatchError::Invalid(format!("{}: {e}", p.campaign_origin)))?;
+        if (b.runs, b.seed, &b.controller, &b.scenario_toml)
+            != (c.runs, c.seed, &c.controller, &c.scenario_toml)
         {
             return Err(BatchError::Invalid(format!(
                 "{} belongs to another campaign than {} (runs, seed, controller or scenario differ)",
-                path.display(),
-                dirs[0].display()
+                p.campaign_origin, names[0]
             )));
         }
-        let csv = d.join("runs.csv");
-        for r in read_rows_checked(&csv, scenario.wind.gusts.len(), &c, false)? {
+        for (line, r) in parse_rows_numbered(&p.rows_csv, gusts, &p.rows_origin)? {
+            c.check_row(&r).map_err(|message| super::CsvError {
+                file: p.rows_origin.clone(),
+                line,
+                message,
+            })?;
             if let Some(prev) = rows.insert(r.id, r) {
                 return Err(BatchError::Invalid(format!(
                     "run {} appears in more than one shard ({})",
-                    prev.id,
-                    d.display()
+                    prev.id, names[i]
                 )));
             }
         }
-        base.get_or_insert((c, scenario));
     }
-    let (mut campaign, scenario) = base.expect("at least one folder");
+    let mut campaign = first.campaign.clone();
     let missing: Vec<usize> = (0..campaign.runs)
         .filter(|i| !rows.contains_key(i))
         .collect();

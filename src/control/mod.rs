@@ -2,7 +2,8 @@
 //! telemetry channels the loop logs beside its samples (see [`Controller`]).
 //!
 //! - [`SmcController`] with [`DisturbanceObserver`]: the paper's law (`smc-dob`), or without compensation (`smc`);
-//! - [`PidController`]: a cascaded PID with integral action, the practitioner's baseline (`pid`).
+//! - [`PidController`]: a cascaded PID with integral action, the practitioner's baseline (`pid`);
+//! - [`Commanded`]: the force set from outside through a [`CommandHandle`] (an agent's action).
 //!
 //! Controllers see only what a flight computer has: time, the measured position and velocity, the reference, and the
 //! force its own propulsion applied over the last interval. They know nothing of the wind model or of rapier.
@@ -11,12 +12,14 @@
 //! [`ControllerKind`]; the rest of the crate knows a controller only by its name, channels and parameters.
 
 pub mod attitude;
+mod commanded;
 mod config;
 mod observer;
 mod pid;
 mod smc;
 
 pub use attitude::{AttitudeCommand, GeometricAttitude};
+pub use commanded::{CommandHandle, Commanded};
 pub use config::{ControllerConfig, ControllerKind, PidConfig};
 pub use observer::DisturbanceObserver;
 pub use pid::PidController;

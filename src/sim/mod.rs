@@ -475,6 +475,26 @@ impl Sim {
         self.world.uav()
     }
 
+    /// The reference the controller was last given (p_d, v_d, a_d; at t = 0 the reference's start).
+    pub fn reference(&self) -> RefState {
+        self.last_ref
+    }
+
+    /// Whether the UAV has touched the ship (after which the vehicle's thrust is cut and commands do nothing).
+    pub fn touched_down(&self) -> bool {
+        self.mode == Mode::Touchdown
+    }
+
+    /// The vehicle's mass as the scenario gives it (kg).
+    pub fn mass_kg(&self) -> f64 {
+        self.params.mass_kg
+    }
+
+    /// The scenario being flown.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
     /// The world (for tests that look at rapier's view).
     pub fn world(&self) -> &World {
         &self.world

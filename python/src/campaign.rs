@@ -1,0 +1,163 @@
+//! Campaigns for a distributed engine: a part (a shard's runs, flown in one worker) and the merge of all parts into
+//! the files `shipland batch` writes, by the core's own code ([`shipland::batch::campaign::fly_part`] and
+//! [`shipland::batch::campaign::merge_parts`]); and the whole campaign in this process, as `shipland batch` runs it.
+
+use crate::scenario::scenario_err;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyValueError};
+use pyo3::prelude::*;
+use shipland::batch::Campaign;
+use shipland::batch::campaign::{self, BatchError, Part};
+use shipland::provenance::{self, Manifest};
+use shipland::scenario::{ControllerKind, Scenario};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+fn batch_err(e: BatchError) -> PyErr {
+    match e {
+        BatchError::Invalid(m) => PyValueError::new_err(m),
+        e => pyo3::exceptions::PyOSError::new_err(e.to_string()),
+    }
+}
+
+fn kind_of(name: &str) -> PyResult<ControllerKind> {
+    ControllerKind::from_name(name).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "controller {name:?}: a campaign flies a built-in controller ({})",
+            ControllerKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
+        ))
+    })
+}
+
+/// The campaign's base scenario with `seed` as its `simulation.seed`, and its TOML text: what `shipland batch --seed`
+/// records in `campaign.json`.
+fn seeded(text: &str, seed: u64) -> PyResult<(Scenario, String)> {
+    let mut s = Scenario::from_toml_str(text, "the campaign's scenario").map_err(scenario_err)?;
+    s.simulation.seed = seed;
+    let text = s.to_toml_string();
+    Ok((s, text))
+}
+
+fn campaign_of(text: &str, controller: ControllerKind, runs: usize, seed: u64, shard: Option<[usize; 2]>) -> Campaign {
+    Campaign {
+        runs,
+        seed,
+        controller: controller.name().to_string(),
+        shard,
+        scenario_toml: text.to_string(),
+    }
+}
+
+/// The scenario as `shipland batch` records it in `scenario.toml`: the controller flown named in it.
+fn realised(s: &Scenario, kind: ControllerKind) -> Scenario {
+    let mut r = s.clone();
+    r.controller.kind = kind;
+    r
+}
+
+/// Flies shard `k` of `m` of a campaign (the runs `shipland batch --shard k/m` flies) in this thread, without the
+/// GIL; returns its rows as `runs.csv` text.
+#[pyfunction]
+pub fn campaign_part(
+    py: Python<'_>,
+    scenario_toml: &str,
+    controller: &str,
+    runs: usize,
+    seed: u64,
+    k: usize,
+    m: usize,
+) -> PyResult<String> {
+    let kind = kind_of(controller)?;
+    let (s, text) = seeded(scenario_toml, seed)?;
+    let c = campaign_of(&text, kind, runs, seed, Some([k, m]));
+    py.detach(|| campaign::fly_part(&s, kind, &c)).map_err(batch_err)
+}
+
+/// Merges the parts `[(k, m, runs_csv), ...]` into `out_dir` (runs.csv, aggregate.json, dispersion.png,
+/// campaign.json, scenario.toml, manifest.json), as `shipland batch-merge` does; returns `aggregate.json`'s text.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+pub fn campaign_merge(
+    py: Python<'_>,
+    scenario_toml: &str,
+    controller: &str,
+    runs: usize,
+    seed: u64,
+    parts: Vec<(usize, usize, String)>,
+    out_dir: PathBuf,
+) -> PyResult<String> {
+    let kind = kind_of(controller)?;
+    let (s, text) = seeded(scenario_toml, seed)?;
+    let parts: Vec<Part> = parts
+        .into_iter()
+        .map(|(k, m, rows_csv)| Part {
+            campaign: campaign_of(&text, kind, runs, seed, Some([k, m])),
+            campaign_origin: format!("part {k}/{m}"),
+            rows_csv,
+            rows_origin: format!("part {k}/{m} (runs.csv)"),
+        })
+        .collect();
+    let names: Vec<String> = parts.iter().map(|p| p.campaign_origin.clone()).collect();
+    py.detach(|| {
+        let agg = campaign::merge_parts(&parts, &names, &out_dir)?;
+        let manifest = Manifest::new("python: shipland.campaign.run")
+            .scenario(&s)
+            .seed(seed)
+            .controller(kind.name());
+        provenance::write(&out_dir, Some(&realised(&s, kind)), &manifest)
+            .map_err(|e| BatchError::Invalid(e.to_string()))?;
+        let mut json = serde_json::to_string_pretty(&agg).expect("an aggregate always serialises");
+        json.push('\n');
+        Ok(json)
+    })
+    .map_err(batch_err)
+}
+
+/// The whole campaign in this process on `threads` threads, as `shipland batch` runs it (journal, resume, lock);
+/// returns `aggregate.json`'s text.
+#[pyfunction]
+#[pyo3(signature = (scenario_toml, controller, runs, seed, out_dir, threads, resume = false, force = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn campaign_local(
+    py: Python<'_>,
+    scenario_toml: &str,
+    controller: &str,
+    runs: usize,
+    seed: u64,
+    out_dir: PathBuf,
+    threads: usize,
+    resume: bool,
+    force: bool,
+) -> PyResult<String> {
+    let kind = kind_of(controller)?;
+    let (s, _) = seeded(scenario_toml, seed)?;
+    let interrupt = AtomicBool::new(false);
+    let result = py
+        .detach(|| {
+            campaign::run(&campaign::Options {
+                scenario: &s,
+                controller: kind,
+                runs,
+                seed,
+                threads,
+                shard: None,
+                out: &out_dir,
+                resume,
+                force,
+                interrupt: &interrupt,
+                progress: false,
+            })
+        })
+        .map_err(batch_err)?;
+    let Some(agg) = result.aggregate else {
+        return Err(PyKeyboardInterrupt::new_err("the campaign stopped early"));
+    };
+    let manifest = Manifest::new("python: shipland.campaign.run")
+        .scenario(&s)
+        .seed(seed)
+        .controller(kind.name());
+    provenance::write(&out_dir, Some(&realised(&s, kind)), &manifest)
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
+    let mut json = serde_json::to_string_pretty(&agg).expect("an aggregate always serialises");
+    json.push('\n');
+    Ok(json)
+}

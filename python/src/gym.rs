@@ -1,0 +1,215 @@
+//! The learning environment ([`shipland::gym::ShipLanding`]) for `shipland.gym`: one env stepped from Python, and a
+//! vector of them stepped together in Rust on rayon's pool with the GIL released.
+
+use crate::scenario::{PyScenario, scenario_err};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+use rayon::prelude::*;
+use shipland::gym::{ACTION_LEN, EnvConfig, EnvError, OBSERVATION_LEN, ShipLanding, Step};
+
+fn env_err(e: EnvError) -> PyErr {
+    match e {
+        EnvError::Sim(shipland::sim::SimError::Invalid(_)) => scenario_err(e),
+        EnvError::Config(_) => PyValueError::new_err(e.to_string()),
+        _ => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+fn config(agent_rate_hz: f64, max_accel_mps2: f64, randomize: bool) -> EnvConfig {
+    EnvConfig {
+        agent_rate_hz,
+        max_accel_mps2,
+        randomize,
+        ..EnvConfig::default()
+    }
+}
+
+fn action_of(a: &[f32]) -> PyResult<[f32; ACTION_LEN]> {
+    a.try_into().map_err(|_| {
+        PyValueError::new_err(format!(
+            "an action has {ACTION_LEN} entries (the commanded acceleration x, y, z as fractions of max_accel_mps2); \
+             got {}",
+            a.len()
+        ))
+    })
+}
+
+/// The summary of a finished episode as `summary.json`'s text.
+fn summary_text(s: &Step) -> Option<String> {
+    s.summary.as_ref().map(|s| shipland::output::summary_json(s))
+}
+
+/// One environment.
+#[pyclass(name = "Env", module = "shipland", unsendable)]
+pub struct PyEnv {
+    env: ShipLanding,
+}
+
+#[pymethods]
+impl PyEnv {
+    #[new]
+    #[pyo3(signature = (scenario, agent_rate_hz = 50.0, max_accel_mps2 = 5.0, randomize = false))]
+    fn new(
+        scenario: PyRef<'_, PyScenario>,
+        agent_rate_hz: f64,
+        max_accel_mps2: f64,
+        randomize: bool,
+    ) -> PyResult<Self> {
+        Ok(PyEnv {
+            env: ShipLanding::new(&scenario.scenario, config(agent_rate_hz, max_accel_mps2, randomize))
+                .map_err(env_err)?,
+        })
+    }
+
+    /// Starts an episode (`seed`, or the next of the chain); returns the first observation.
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let obs = self.env.reset(seed).map_err(env_err)?;
+        Ok(PyArray1::from_slice(py, &obs))
+    }
+
+    /// One agent period: `(observation, reward, terminated, truncated, summary_json or None)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray1<f32>>, f64, bool, bool, Option<String>)> {
+        let a = if let Ok(a) = action.extract::<PyReadonlyArray1<'_, f32>>() {
+            action_of(a.as_slice()?)?
+        } else {
+            let v: Vec<f32> = action.extract()?;
+            action_of(&v)?
+        };
+        let s = self.env.step(a).map_err(env_err)?;
+        Ok((
+            PyArray1::from_slice(py, &s.observation),
+            s.reward,
+            s.terminated,
+            s.truncated,
+            summary_text(&s),
+        ))
+    }
+
+    /// The seed of the episode being flown.
+    #[getter]
+    fn episode_seed(&self) -> u64 {
+        self.env.episode_seed()
+    }
+}
+
+/// `num_envs` environments stepped together (next-step autoreset, as Gymnasium's vector envs).
+#[pyclass(name = "VecEnv", module = "shipland", unsendable)]
+pub struct PyVecEnv {
+    envs: Vec<ShipLanding>,
+}
+
+#[pymethods]
+impl PyVecEnv {
+    #[new]
+    #[pyo3(signature = (num_envs, scenario, agent_rate_hz = 50.0, max_accel_mps2 = 5.0, randomize = false))]
+    fn new(
+        num_envs: usize,
+        scenario: PyRef<'_, PyScenario>,
+        agent_rate_hz: f64,
+        max_accel_mps2: f64,
+        randomize: bool,
+    ) -> PyResult<Self> {
+        if num_envs == 0 {
+            return Err(PyValueError::new_err("num_envs = 0: a vector env needs at least one env"));
+        }
+        let c = config(agent_rate_hz, max_accel_mps2, randomize);
+        let envs = (0..num_envs)
+            .map(|_| ShipLanding::new(&scenario.scenario, c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(env_err)?;
+        Ok(PyVecEnv { envs })
+    }
+
+    /// Resets every env: env `i` with `seeds[i]`, or each with the next of its chain; returns the observations
+    /// (num_envs × 15).
+    #[pyo3(signature = (seeds = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seeds: Option<Vec<Option<u64>>>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let n = self.envs.len();
+        let seeds = seeds.unwrap_or_else(|| vec![None; n]);
+        if seeds.len() != n {
+            return Err(PyValueError::new_err(format!("{} seeds for {n} envs", seeds.len())));
+        }
+        let envs = &mut self.envs;
+        let obs: Vec<[f32; OBSERVATION_LEN]> = py
+            .detach(|| {
+                envs.par_iter_mut()
+                    .zip(seeds.par_iter())
+                    .map(|(e, s)| e.reset(*s))
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .map_err(env_err)?;
+        Ok(PyArray1::from_vec(py, obs.concat()).reshape([n, OBSERVATION_LEN])?)
+    }
+
+    /// Steps every env with its row of `actions` (num_envs × 3, float32), in parallel without the GIL: returns
+    /// `(observations, rewards, terminated, truncated, summaries)`, the last a list with a finished episode's
+    /// `summary.json` text or None per env.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f32>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyArray1<bool>>,
+        Bound<'py, PyList>,
+    )> {
+        let n = self.envs.len();
+        let shape = actions.shape();
+        if shape != [n, ACTION_LEN] {
+            return Err(PyValueError::new_err(format!(
+                "actions of shape {shape:?}: a vector env of {n} takes ({n}, {ACTION_LEN})"
+            )));
+        }
+        let a: Vec<[f32; ACTION_LEN]> = actions
+            .as_array()
+            .rows()
+            .into_iter()
+            .map(|r| [r[0], r[1], r[2]])
+            .collect();
+        let envs = &mut self.envs;
+        let steps: Vec<Step> = py
+            .detach(|| {
+                envs.par_iter_mut()
+                    .zip(a.par_iter())
+                    .map(|(e, a)| e.step_autoreset(*a))
+                    .collect::<Result<Vec<_>, _>>()
+            })
+            .map_err(env_err)?;
+        let mut obs = Vec::with_capacity(n * OBSERVATION_LEN);
+        for s in &steps {
+            obs.extend_from_slice(&s.observation);
+        }
+        let summaries = PyList::empty(py);
+        for s in &steps {
+            summaries.append(summary_text(s))?;
+        }
+        Ok((
+            PyArray1::from_vec(py, obs).reshape([n, OBSERVATION_LEN])?,
+            PyArray1::from_vec(py, steps.iter().map(|s| s.reward).collect()),
+            PyArray1::from_vec(py, steps.iter().map(|s| s.terminated).collect()),
+            PyArray1::from_vec(py, steps.iter().map(|s| s.truncated).collect()),
+            summaries,
+        ))
+    }
+
+    /// The number of envs.
+    #[getter]
+    fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+}
