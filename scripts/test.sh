@@ -1,0 +1,14 @@
+#!/bin/sh
+# The tests: the Rust crate's (`cargo test --release`, which also builds target/release/shipland), then the Python
+# package's (python/tests) in a fresh virtual environment that builds and installs the extension with maturin, as
+# `pip install ./python` does for a user. The Python tests compare against that binary.
+set -eu
+cd "$(dirname "$0")/.."
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
+cargo test --release
+venv=target/test-venv
+rm -rf "$venv"
+python3 -m venv "$venv"
+"$venv/bin/python" -m pip install -q --upgrade pip
+"$venv/bin/python" -m pip install -q "./python[test]"
+"$venv/bin/python" -m pytest -q python/tests
