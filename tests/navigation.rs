@@ -289,3 +289,20 @@ fn bad_sensor_sections_are_refused_with_their_key_paths() {
     assert_eq!(p.navigation.kind, NavigationKind::Ideal);
     assert!(p.sensors.is_empty());
 }
+
+#[test]
+fn the_report_draws_the_navigation_figure_only_for_a_landing_flown_with_estimates() {
+    use shipland::report::{self, navigation};
+    let rtk = report::fly_all(&preset("paper-rtk"), &[ControllerKind::SmcDob]).unwrap();
+    let fig = navigation::navigation(&rtk).expect("paper-rtk flies with the EKF");
+    // three error panels and the NEES's
+    assert_eq!(fig.panels.len(), 4);
+    // each error panel's scale is set by the filter's settled 3σ (RTK: centimetres), not by the first second's
+    // transient (tens of centimetres): a start-up-scaled panel would span more than 0.2 m
+    for p in &fig.panels[..3] {
+        let (lo, hi) = p.y_range.expect("a fixed range");
+        assert!(lo == -hi && hi > 0.005 && hi < 0.2, "{}: ±{hi} m", p.y_label);
+    }
+    let ideal = report::fly_all(&preset("paper"), &[ControllerKind::SmcDob]).unwrap();
+    assert!(navigation::navigation(&ideal).is_none());
+}

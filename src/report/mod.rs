@@ -7,8 +7,10 @@
 //!
 //! - [`plots`]: a reusable time-series plot helper (stacked panels, shaded gust windows, atomic PNG output).
 //! - [`figures`]: the seven figures of the report.
+//! - [`navigation`]: the navigation figure of a landing flown with estimates.
 
 pub mod figures;
+pub mod navigation;
 pub mod plots;
 
 use crate::metrics::{self, Summary};
@@ -652,6 +654,14 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
             "The multirotor: roll and pitch flown against the attitude loop's desired ones, the thrust axis's tilt \
              against its limit, the rotor speeds against ω_min and ω_max, and the gear load (sum of the feet's normal \
              forces) through touchdown."
+                .to_string(),
+        ));
+    }
+    if navigation::navigation(runs).is_some() {
+        b.push(Block::Figure(
+            navigation::NAVIGATION_FIGURE.to_string(),
+            "What the flight computer believed: the position estimate's error x̂ − x per axis inside the filter's own \
+             ±3σ, and the NEES of position, velocity and attitude against the two-sided 95 % bounds of χ²(9)."
                 .to_string(),
         ));
     }
