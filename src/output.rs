@@ -403,6 +403,7 @@ pub fn write_run(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::column_names;
 
     /// The columns in order: the paper's (as they were before the table) and, since the multirotor, the thrust, tilt
     /// and gear load. Readers find columns by name, but the order must not change unnoticed.

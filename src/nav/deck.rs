@@ -21,6 +21,11 @@ use glam::DVec3;
 /// Innovations beyond this many σ are rejected.
 pub const GATE_SIGMA: f64 = 5.0;
 
+/// An axis whose broadcast has been refused by the gate for this long starts again from the broadcast (PX4 EKF2
+/// resets a state in the same way when its aiding has been rejected past a timeout): 12 messages at 25 Hz, while a
+/// lost deck's error grows by metres a second in a rough sea.
+pub const RESET_AFTER_S: f64 = 0.5;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Axis {
     x: [f64; 4],
@@ -28,6 +33,21 @@ struct Axis {
 }
 
 impl Axis {
+    /// An axis started from a broadcast position `z` (σ `sz`) and velocity `v` (σ `sv`), with the offset's prior σ
+    /// `sb`: the deck is the broadcast less the offset, p = z − b, so cov(p, b) = −σ_b².
+    fn start(z: f64, v: f64, sz: f64, sv: f64, sb: f64) -> Axis {
+        let (w, b) = (sz.max(1e-3).powi(2), sb * sb);
+        Axis {
+            x: [z, v, 0.0, 0.0],
+            p: [
+                [w + b, 0.0, 0.0, -b],
+                [0.0, sv.max(1e-3).powi(2), 0.0, 0.0],
+                [0.0, 0.0, 4.0, 0.0],
+                [-b, 0.0, 0.0, b],
+            ],
+        }
+    }
+
     /// The constant-acceleration model and the offset's Gauss–Markov decay over `d`, jerk density `q`, offset σ
     /// `sb` with time constant `tau`.
     fn predict(&mut self, d: f64, q: f64, sb: f64, tau: f64) {
@@ -115,6 +135,9 @@ pub struct DeckEstimator {
     pub fused: (u32, u32),
     /// Measurements rejected by the gate.
     pub rejected: u32,
+    /// Axes started again after their broadcast was refused for [`RESET_AFTER_S`].
+    pub resets: u32,
+    refused_since_s: [Option<f64>; 3],
 }
 
 /// The deck estimate for one instant.
@@ -146,6 +169,8 @@ impl DeckEstimator {
             motion: None,
             fused: (0, 0),
             rejected: 0,
+            resets: 0,
+            refused_since_s: [None; 3],
         }
     }
 
@@ -186,19 +211,7 @@ impl DeckEstimator {
         match &mut self.axes {
             None => {
                 let sb = self.offset_sigma_m;
-                // the deck is the broadcast less the offset: p = z − b, so cov(p, b) = −σ_b²
-                let axis = |i: usize| {
-                    let (w, b) = (sp[i].max(1e-3).powi(2), sb[i] * sb[i]);
-                    Axis {
-                        x: [p[i], v[i], 0.0, 0.0],
-                        p: [
-                            [w + b, 0.0, 0.0, -b],
-                            [0.0, sv[i].max(1e-3).powi(2), 0.0, 0.0],
-                            [0.0, 0.0, 4.0, 0.0],
-                            [-b, 0.0, 0.0, b],
-                        ],
-                    }
-                };
+                let axis = |i: usize| Axis::start(p[i], v[i], sp[i], sv[i], sb[i]);
                 self.axes = Some([axis(0), axis(1), axis(2)]);
                 self.t_s = m.t_s;
                 self.fused.0 += 1;
@@ -208,8 +221,22 @@ impl DeckEstimator {
                 let axes = self.axes.as_mut().expect("initialised above");
                 let mut ok = true;
                 for i in 0..3 {
-                    ok &= axes[i].update(H_BROADCAST, p[i], sp[i].max(1e-3).powi(2));
-                    ok &= axes[i].update(H_VELOCITY, v[i], sv[i].max(1e-3).powi(2));
+                    let fused = axes[i].update(H_BROADCAST, p[i], sp[i].max(1e-3).powi(2))
+                        & axes[i].update(H_VELOCITY, v[i], sv[i].max(1e-3).powi(2));
+                    ok &= fused;
+                    // An axis whose broadcast has been refused for RESET_AFTER_S has lost the deck: its error grows
+                    // faster than its covariance (a deck moving harder than the jerk density allows), so no later
+                    // message would pass the gate. It starts again from the broadcast, as at the first message.
+                    match (fused, self.refused_since_s[i]) {
+                        (true, _) => self.refused_since_s[i] = None,
+                        (false, None) => self.refused_since_s[i] = Some(m.t_s),
+                        (false, Some(since)) if m.t_s - since >= RESET_AFTER_S => {
+                            axes[i] = Axis::start(p[i], v[i], sp[i], sv[i], self.offset_sigma_m[i]);
+                            self.refused_since_s[i] = None;
+                            self.resets += 1;
+                        }
+                        (false, Some(_)) => {}
+                    }
                 }
                 if ok {
                     self.fused.0 += 1;
@@ -274,5 +301,65 @@ impl DeckEstimator {
             pitch_deg: m.pitch_deg + m.pitch_rate_degps * age,
             heave_m: m.heave_m + m.heave_rate_mps * age,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sensors::ShipMessage;
+
+    /// A noise-free broadcast at 25 Hz of a deck heaving `amp_m · sin(ω t)`.
+    fn message(t_s: f64, amp_m: f64, w: f64) -> ShipMessage {
+        ShipMessage {
+            t_s,
+            target_position_m: DVec3::new(8.0 * t_s, 0.0, amp_m * (w * t_s).sin()),
+            target_velocity_mps: DVec3::new(8.0, 0.0, amp_m * w * (w * t_s).cos()),
+            roll_deg: 0.0,
+            roll_rate_degps: 0.0,
+            pitch_deg: 0.0,
+            pitch_rate_degps: 0.0,
+            heave_m: 0.0,
+            heave_rate_mps: 0.0,
+            position_sigma_m: DVec3::splat(0.03),
+            velocity_sigma_mps: DVec3::splat(0.02),
+        }
+    }
+
+    #[test]
+    fn a_deck_lost_to_the_gate_is_found_again_from_the_broadcast() {
+        // Regression (sea-state-5-rtk, seed 3): a deck whose jerk far exceeds the model's density (here 2 m at
+        // 2.5 rad/s, a jerk of 31 m/s³ against q = 0.5 m²/s⁵) lags the filter until every message fails the gate;
+        // without a reset its vertical estimate ran metres off for the rest of the landing.
+        let (amp, w) = (2.0, 2.5);
+        let mut e = DeckEstimator::new(0.5, DVec3::splat(0.02), 300.0);
+        let mut worst_late_m: f64 = 0.0;
+        for k in 0..(30 * 25) {
+            let t = k as f64 / 25.0;
+            e.fuse_broadcast(&message(t, amp, w), DVec3::ZERO);
+            if t > 20.0 {
+                let est = e.at(t).expect("after the first message");
+                worst_late_m = worst_late_m.max((est.target.p.z - amp * (w * t).sin()).abs());
+            }
+        }
+        assert!(e.resets > 0, "the harsh deck should have been lost at least once");
+        // after a reset the estimate starts at the broadcast (3 cm): a lost deck would be off by the heave itself
+        // (2 m) or more. Between resets the lag stays within about the distance the deck moves in the reset time.
+        assert!(worst_late_m < 2.5 * amp, "the estimate ran {worst_late_m} m off the deck");
+    }
+
+    #[test]
+    fn a_deck_the_model_can_follow_is_never_reset() {
+        // the paper's sea: 0.7 m at 0.6 rad/s (jerk 0.15 m/s³), well inside q = 0.5
+        let mut e = DeckEstimator::new(0.5, DVec3::splat(0.02), 300.0);
+        for k in 0..(60 * 25) {
+            let t = k as f64 / 25.0;
+            e.fuse_broadcast(&message(t, 0.7, 0.6), DVec3::ZERO);
+            if t > 5.0 {
+                let est = e.at(t).expect("after the first message");
+                assert!((est.target.p.z - 0.7 * (0.6 * t).sin()).abs() < 0.05, "t = {t}");
+            }
+        }
+        assert_eq!((e.resets, e.rejected), (0, 0));
     }
 }
