@@ -83,9 +83,11 @@ fn ar2_k_step_error_matches_theory() {
 
 /// On the spectral sea of `sea-state-5`, the heave, roll and pitch prediction errors grow with the horizon, from
 /// the noise and latency floor (below 0.1 σ at 0 s: the 0.2 s latency over a 9 s motion is 0.14 rad of phase,
-/// 0.14 σ √(1 − …) at most, and the forecast removes most of it) to about the motion's own spread at 10 s (between
-/// 0.5 σ and 1.3 σ: a forecast of a Gaussian process never does worse than √2 σ, and at 10 s, more than a period
-/// ahead, it has lost most of its skill), and stay within the deck-1 bar at 3 s and 5 s.
+/// 0.14 σ √(1 − …) at most, and the forecast removes most of it) towards the motion's own spread at 10 s (between
+/// 0.3 σ and 1.3 σ: a forecast of a Gaussian process never does worse than √2 σ, and at 10 s, more than a period
+/// ahead, it has lost much of its skill; the order-192 model, 96 s of memory, keeps more of it on this sea of 64
+/// lines than the order-96 one did, 0.49 σ for heave, so the lower bound only catches a forecast that reads the
+/// future), and stay within the deck-1 bar at 3 s and 5 s.
 #[test]
 fn spectral_sea_error_grows_with_the_horizon() {
     let s = Scenario::preset("sea-state-5").unwrap();
@@ -107,7 +109,7 @@ fn spectral_sea_error_grows_with_the_horizon() {
         }
         assert!(r[0] < 0.1, "{}: at 0 s {:.3}", c.name(), r[0]);
         let r10 = e.ratio_at(c, 10.0);
-        assert!(r10 > 0.5 && r10 < 1.3, "{}: at 10 s {r10:.3}", c.name());
+        assert!(r10 > 0.3 && r10 < 1.3, "{}: at 10 s {r10:.3}", c.name());
     }
     assert!(e.ratio_at(Channel::Heave, 3.0) <= 0.3);
     assert!(e.ratio_at(Channel::Heave, 5.0) <= 0.5);
@@ -143,8 +145,10 @@ fn forecasts(changed: bool) -> Vec<(f64, Vec<u64>)> {
         ..BroadcastSettings::default()
     };
     let mut b = Broadcast::new(settings, 7);
+    // order at most 96 (48 s of memory), so that the fit and the first forecast come within 50 s of the start
     let mut p = DeckPredictor::new(ArSettings {
         min_history_s: 30.0,
+        max_order: 96,
         ..ArSettings::default()
     });
     let mut out = Vec::new();

@@ -31,7 +31,7 @@
 //! the fit. A fit costs O(N · max_order); a forecast O(K · p).
 
 /// The largest AR order the predictor supports.
-pub const MAX_ORDER: usize = 96;
+pub const MAX_ORDER: usize = 192;
 
 /// How the model is fitted.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,7 +55,7 @@ impl Default for ArSettings {
         ArSettings {
             rate_hz: 10.0,
             step_s: 0.5,
-            max_order: 96,
+            max_order: 192,
             history_s: 300.0,
             refit_s: 5.0,
             min_history_s: 60.0,
