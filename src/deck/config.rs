@@ -2,13 +2,16 @@
 //! at touchdown, and the designator's thresholds.
 //!
 //! **Deck limits.** Ship–helicopter operating limits (SHOLs) bound the deck's roll, pitch and vertical (heave)
-//! velocity at the landing spot at the moment of touchdown. NATO STANAG 4154 (common procedures for seakeeping in the
-//! ship design process) gives the seakeeping criteria for helicopter operations on a frigate as RMS values, commonly
-//! quoted as roll 2.5°, pitch 1.5° and vertical velocity at the flight deck 1.0 m/s. Instantaneous touchdown limits in
-//! the SHOL style are of the order of the significant amplitudes (2 × RMS) of those, and the defaults here are
-//! exactly that: roll 5°, pitch 3°, deck heave rate 2.0 m/s. They are a documented choice in that style, not a
-//! quotation of any one ship's SHOL; a scenario sets its own (`sea-state-6` tightens the heave rate for its 40 kg
-//! UAV).
+//! velocity at the landing spot at the moment of touchdown. The defaults, roll 5°, pitch 3° and vertical velocity at
+//! the landing spot 2.0 m/s, are the "standard design limits for helicopter operations" of naval seakeeping
+//! assessments, given there as significant single amplitudes (the mean of the highest third of the amplitudes):
+//! for example the Naval Postgraduate School's TSSE design study *Sea Tentacle* (USW 2025, "Limiting values": ship roll
+//! 5°, pitch 3°, absolute vertical velocity 2 m/s). They are the criteria of the NATO STANAG 4154 family of
+//! seakeeping procedures as commonly quoted (the RMS form, roll 2.5°, pitch 1.5°, vertical velocity 1.0 m/s, is the
+//! same figures halved: the significant amplitude is 2 × RMS); the STANAG text itself was not available to check.
+//! Those are statistical operability criteria for a seaway; here they are used as instantaneous limits at the
+//! touchdown, which is the SHOL style, and are not a quotation of any one ship's SHOL. A scenario sets its own
+//! (`sea-state-6` tightens the heave rate to 1.5 m/s for its 40 kg UAV).
 
 use crate::scenario::FieldError;
 use serde::{Deserialize, Serialize};
@@ -55,6 +58,12 @@ pub struct LandingDecisionConfig {
     /// `E[x²] = x̂² + σ²`, so an uncertain horizon counts as energetic; 0 trusts the mean forecast.
     #[serde(default = "default_variance_weight")]
     pub variance_weight: f64,
+    /// The touchdown check's margin in forecast standard deviations: at the last broadcast sample before the commit
+    /// point the descent forecasts the deck roll, pitch and the landing spot's vertical velocity over the moments the
+    /// contact may come, and waves off unless `|x̂| + touchdown_sigmas · σ ≤ x_max` for all three (see
+    /// [`crate::deck::Designator::touchdown_margin`]). 2 leaves a one-sided Gaussian tail of 2.3 %.
+    #[serde(default = "default_touchdown_sigmas")]
+    pub touchdown_sigmas: f64,
     /// Within this time of the nominal touchdown the descent is committed: no more wave-offs.
     #[serde(default = "default_commit")]
     pub commit_s: f64,
@@ -87,6 +96,9 @@ fn default_settle() -> f64 {
 fn default_variance_weight() -> f64 {
     1.0
 }
+fn default_touchdown_sigmas() -> f64 {
+    2.0
+}
 fn default_commit() -> f64 {
     1.5
 }
@@ -108,6 +120,7 @@ impl Default for LandingDecisionConfig {
             wave_off_energy_index: default_wave_off(),
             settle_s: default_settle(),
             variance_weight: default_variance_weight(),
+            touchdown_sigmas: default_touchdown_sigmas(),
             commit_s: default_commit(),
             wave_off_duration_s: default_wave_off_duration(),
             max_wait_s: default_max_wait(),
@@ -175,6 +188,7 @@ impl LandingDecisionConfig {
         );
         range("settle_s", self.settle_s, 0.0, 10.0, false);
         range("variance_weight", self.variance_weight, 0.0, 10.0, false);
+        range("touchdown_sigmas", self.touchdown_sigmas, 0.0, 5.0, false);
         range("commit_s", self.commit_s, 0.0, 60.0, false);
         range(
             "wave_off_duration_s",

@@ -24,7 +24,12 @@
 //! starts. During the descent, until `commit_s` before the touchdown, each sample re-forecasts the touchdown's part
 //! of the window (from [`WAVE_OFF_LEAD_S`] before the nominal touchdown to the window's end); an EI above
 //! `wave_off_energy_index` waves off: the reference climbs back to the hover from its current
-//! height and deck-following jets ([`crate::reference::Vertical::WaveOff`]). Past `max_wait_s` after the scheduled
+//! height and deck-following jets ([`crate::reference::Vertical::WaveOff`]). At the last sample before the commit
+//! point a final go/no-go, the touchdown check ([`Designator::touchdown_margin`]), also waves off unless the deck
+//! roll, pitch and the spot's vertical velocity forecast over the moments the contact may come stay within the
+//! limits by `touchdown_sigmas` forecast σ: the Energy Index rates the oscillation, and in `sea-state-6` it let
+//! through descents whose spot velocity (pitch rate × the 48 m lever, the worst-predicted channel) was forecast at
+//! 0.8–1.3 m/s ± 0.36 m/s 1.5 s out and came to 1.6–2.2 m/s. Past `max_wait_s` after the scheduled
 //! descent, holding, the run ends `waved_off`.
 
 use super::config::LandingDecisionConfig;
@@ -56,6 +61,9 @@ pub struct DecisionEvent {
     pub kind: DecisionEventKind,
     /// The largest forecast EI over the window.
     pub energy_index: f64,
+    /// For a wave-off, the touchdown check's largest `(|x̂| + k σ) / x_max` over the touchdown interval (see
+    /// [`Designator::touchdown_margin`]); NaN for the other events.
+    pub touchdown_margin: f64,
 }
 
 /// What the landing decision did over a run.
@@ -110,6 +118,7 @@ pub struct Designator {
     spot_ship_m: DVec3,
     descent_start_s: f64,
     descent_s: f64,
+    period_s: f64,
     state: State,
     vertical: Vertical,
     wave_offs: u32,
@@ -128,6 +137,18 @@ pub const WINDOW_SCAN_S: f64 = 0.25;
 /// contact comes a few tenths of a second early or late with the tracking error) to its end: the deck's motion at
 /// the touchdown and after decides, not its motion while the UAV is still metres above it.
 pub const WAVE_OFF_LEAD_S: f64 = 1.0;
+
+/// The touchdown check covers the contact from this long before the nominal touchdown: the gear meets the deck
+/// early when the UAV tracks the reference a little low or the deck rises into it (in the `sea-state-6` campaign the
+/// contact came 0.03 s late to 0.17 s early, mean 0.09 s early).
+pub const TOUCHDOWN_EARLY_S: f64 = 0.3;
+
+/// … to this long after it.
+pub const TOUCHDOWN_LATE_S: f64 = 0.1;
+
+/// Step of the touchdown check's scan (a tenth of the deck's fastest encounter period in `sea-state-6`, 1.8 s, so the
+/// scan misses no extreme by more than 5 % of its amplitude: 1 − cos(π/10)).
+pub const TOUCHDOWN_SCAN_S: f64 = 0.05;
 
 impl Designator {
     /// The designator for a run of `ship` with `reference`, its broadcast noise seeded by `seed`; it has listened
@@ -149,6 +170,7 @@ impl Designator {
             spot_ship_m: ship.geometry.target_ship_m,
             descent_start_s: reference.descent_start_s(),
             descent_s: reference.descent_duration_s(),
+            period_s: 1.0 / bs.rate_hz,
             state: State::Waiting,
             vertical: Vertical::Hold,
             wave_offs: 0,
@@ -243,6 +265,49 @@ impl Designator {
         e_roll.max(e_pitch).max(e_heave)
     }
 
+    /// The touchdown check of a descent whose nominal touchdown is `touchdown_s`, forecast at `now_s`: the largest
+    /// over the touchdown interval `[touchdown_s − TOUCHDOWN_EARLY_S, touchdown_s + TOUCHDOWN_LATE_S]` (scanned every
+    /// [`TOUCHDOWN_SCAN_S`]) of `(|x̂| + k σ_x̂) / x_max` for the deck roll, the deck pitch and the landing spot's
+    /// vertical velocity, k = `touchdown_sigmas`; infinity without a forecast. Above 1, the limit lies within k
+    /// forecast standard deviations of the forecast at some instant the contact may come, so the chance of touching
+    /// down outside it is more than the one-sided Gaussian tail 1 − Φ(k) (2.3 % at k = 2): the descent waves off.
+    ///
+    /// The Energy Index rates the deck's oscillation as a whole, which is the right measure for choosing a window
+    /// seconds ahead; this check judges the one instant that is judged, from the shorter and sharper forecast of the
+    /// last part of the descent.
+    pub fn touchdown_margin(&mut self, now_s: f64, touchdown_s: f64) -> f64 {
+        let to = touchdown_s + TOUCHDOWN_LATE_S;
+        let Some(fc) = self.predictor.forecast(now_s, to - now_s) else {
+            return f64::INFINITY;
+        };
+        let c = &self.config;
+        let k = c.touchdown_sigmas;
+        let s = self.spot_ship_m;
+        let roll_max = c.max_deck_roll_deg.to_radians();
+        let pitch_max = c.max_deck_pitch_deg.to_radians();
+        let mut worst = 0.0f64;
+        let mut t = (touchdown_s - TOUCHDOWN_EARLY_S).max(now_s);
+        loop {
+            let at = t.min(to);
+            let (r, vr) = fc.at(Channel::Roll, at);
+            let (p, vp) = fc.at(Channel::Pitch, at);
+            let (hd, vhd) = fc.at(Channel::HeaveRate, at);
+            let (rd, vrd) = fc.at(Channel::RollRate, at);
+            let (pd, vpd) = fc.at(Channel::PitchRate, at);
+            let zd = point_heave_rate_mps(s, hd, r, p, rd, pd);
+            let vzd = vhd + s.x * s.x * vpd + s.y * s.y * vrd;
+            worst = worst
+                .max((r.abs() + k * vr.sqrt()) / roll_max)
+                .max((p.abs() + k * vp.sqrt()) / pitch_max)
+                .max((zd.abs() + k * vzd.sqrt()) / c.max_deck_heave_rate_mps);
+            if t >= to {
+                break;
+            }
+            t += TOUCHDOWN_SCAN_S;
+        }
+        worst
+    }
+
     /// The largest Energy Index forecast over `[from_s, to_s]` (scanned every [`WINDOW_SCAN_S`]), or infinity
     /// without a forecast.
     fn window_index(&mut self, now_s: f64, from_s: f64, to_s: f64) -> f64 {
@@ -282,7 +347,15 @@ impl Designator {
                 if fresh && touchdown_s - t_s > c.commit_s {
                     let from = (touchdown_s - WAVE_OFF_LEAD_S).max(t_s);
                     let ei = self.window_index(t_s, from, touchdown_s + c.settle_s);
-                    if ei > c.wave_off_energy_index {
+                    // the final go/no-go: at the last sample before the commit point (samples come a period
+                    // apart; half a period more keeps the rounding of the times from skipping it)
+                    let last_before_commit = touchdown_s - t_s < c.commit_s + 1.5 * self.period_s;
+                    let margin = if last_before_commit {
+                        self.touchdown_margin(t_s, touchdown_s)
+                    } else {
+                        f64::NAN
+                    };
+                    if ei > c.wave_off_energy_index || margin > 1.0 {
                         let (h, w, _) = reference.vertical_at(t_s, &self.vertical);
                         self.vertical = Vertical::WaveOff {
                             start_s: t_s,
@@ -296,6 +369,7 @@ impl Designator {
                             t_s,
                             kind: DecisionEventKind::WaveOff,
                             energy_index: ei,
+                            touchdown_margin: margin,
                         });
                     }
                 }
@@ -313,6 +387,7 @@ impl Designator {
                 t_s,
                 kind: DecisionEventKind::GiveUp,
                 energy_index: f64::NAN,
+                touchdown_margin: f64::NAN,
             });
             return Some(format!(
                 "no quiescent window of {window_s:.1} s (approach.descent_duration_s and landing_decision.settle_s) was \
@@ -331,6 +406,7 @@ impl Designator {
                     t_s,
                     kind: DecisionEventKind::Go,
                     energy_index: ei,
+                    touchdown_margin: f64::NAN,
                 });
                 self.windows.push((t_s, t_s + window_s));
             }
