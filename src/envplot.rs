@@ -2,6 +2,7 @@
 //! analytic Dryden or von Kármán spectrum, the sea-state-5 wave spectrum with the deck's heave, pitch and roll, and
 //! the hangar airwake's profiles. Written by `shipland env-plots --out DIR` (PNG, text in the embedded DejaVu Sans).
 
+use crate::report::text::TextBackend;
 use crate::output::OutputError;
 use crate::psd::{mean_variance, welch};
 use crate::scenario::{Scenario, TurbulenceIntensity, WaveSpectrumKind};
@@ -42,7 +43,7 @@ fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
 fn atomic_png(
     path: &Path,
     size: (u32, u32),
-    draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), PlotError>,
+    draw: impl FnOnce(&crate::report::plots::Area) -> Result<(), PlotError>,
 ) -> Result<(), PlotError> {
     let plot_err = |e: crate::report::plots::PlotError| PlotError::Draw {
         path: path.to_path_buf(),
@@ -53,7 +54,7 @@ fn atomic_png(
     let (w, h) = size;
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        let root = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, size)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err(path))?;
         draw(&root)?;
         root.present().map_err(draw_err(path))?;
@@ -218,7 +219,7 @@ pub fn turbulence_figure(
         let mut c = ChartBuilder::on(&bottom)
             .caption(
                 format!(
-                    "Welch PSD of 2^18 samples at 20 Hz (dots) vs the analytic {name} spectrum (lines); variance / σ² = {:.3} / {:.3} / {:.3}",
+                    "Welch PSD of 2^{{18}} samples at 20 Hz (dots) vs the analytic {name} spectrum (lines); variance / σ² = {:.3} / {:.3} / {:.3}",
                     ratio[0], ratio[1], ratio[2]
                 ),
                 ("sans-serif", 20),
@@ -262,7 +263,7 @@ pub fn turbulence_figure(
                 col.stroke_width(1),
             ))
             .map_err(&e)?
-            .label(["Φ_u", "Φ_v", "Φ_w"][i])
+            .label(["Φ_{u}", "Φ_{v}", "Φ_{w}"][i])
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], col.stroke_width(3)));
         }
         c.configure_series_labels()
@@ -329,7 +330,7 @@ pub fn deck_figure(scenario: &Scenario, path: &Path) -> Result<DeckFigures, Plot
         let mut c = ChartBuilder::on(&top)
             .caption(
                 format!(
-                    "Sea state 5: Hs = {hs} m, T0 = {t0} s (ω_p = {wp:.3} rad/s); ∫S dω = Hs²/16 = {:.3} m²",
+                    "Sea state 5: Hs = {hs} m, T0 = {t0} s (ω_{{p}} = {wp:.3} rad/s); ∫S dω = Hs²/16 = {:.3} m²",
                     hs * hs / 16.0
                 ),
                 ("sans-serif", 22),

@@ -348,8 +348,13 @@ fn per_axis_figure(
 ) -> TimeSeriesFigure {
     let mut panels = Vec::new();
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        // "e_{p}" and x: "e_{p,x}", one subscript
+        let label = match symbol.strip_suffix('}') {
+            Some(head) => format!("{head},{axis}}} ({unit})"),
+            None => format!("{symbol}_{{{axis}}} ({unit})"),
+        };
         panels.push(Panel::new(
-            format!("{symbol}_{axis} ({unit})"),
+            label,
             runs.iter()
                 .map(|r| series_of(r, approach_samples(&r.run), "", move |s| f(s)[i]))
                 .collect(),
@@ -375,9 +380,9 @@ fn per_axis_figure(
 /// `tracking_error.png`: e_p per axis and its norm.
 pub fn tracking_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
     per_axis_figure(
-        "Position tracking error e_p = p − p_d (centre of mass, world frame) until first contact",
+        "Position tracking error e_{p} = p − p_{d} (centre of mass, world frame) until first contact",
         runs,
-        "e_p",
+        "e_{p}",
         "m",
         |s| s.error_m,
     )
@@ -386,9 +391,9 @@ pub fn tracking_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
 /// `velocity_error.png`: e_v per axis and its norm.
 pub fn velocity_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
     per_axis_figure(
-        "Velocity tracking error e_v = v − v_d (world frame) until first contact",
+        "Velocity tracking error e_{v} = v − v_{d} (world frame) until first contact",
         runs,
-        "e_v",
+        "e_{v}",
         "m/s",
         |s| s.velocity_mps - s.ref_velocity_mps,
     )
@@ -403,14 +408,14 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
     let mut panels = Vec::new();
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         let mut series = vec![Series::new(
-            "true F_d (drag)",
+            "true F_{d} (drag)",
             BLACK,
             plots::points(samples, |s| s.t_s, |s| s.disturbance_n[i]),
         )];
         if obs.is_some() {
             series.push(
                 Series::new(
-                    "estimate F̂_d",
+                    "estimate F̂_{d}",
                     GREEN,
                     indexed_points(samples, |j, _| dhat.at(j)[i]),
                 )
@@ -418,11 +423,11 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
                 .width(3),
             );
         }
-        panels.push(Panel::new(format!("F_d,{axis} (N)"), series));
+        panels.push(Panel::new(format!("F_{{d,{axis}}} (N)"), series));
     }
     if obs.is_some() {
         panels.push(Panel::new(
-            "‖F_d − F̂_d‖ (N)",
+            "‖F_{d} − F̂_{d}‖ (N)",
             vec![Series::new(
                 "estimation error",
                 RED,
@@ -481,7 +486,7 @@ fn envelope_series(u: &UubCheck, samples: &[Sample]) -> Option<Series> {
         .collect();
     Some(
         Series::new(
-            "envelope ‖s(t₀)‖e^{−λ(t−t₀)} + δ/(mλ)(1 − e^{−λ(t−t₀)})",
+            "envelope ‖s(t₀)‖ exp(−λ(t−t₀)) + δ/(mλ) (1 − exp(−λ(t−t₀)))",
             RED,
             pts,
         )
@@ -522,7 +527,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
         if observer {
             series.push(hline(
                 format!(
-                    "δ_d/(m λ) = {:.3} m/s (estimation error alone)",
+                    "δ_{{d}}/(m λ) = {:.3} m/s (estimation error alone)",
                     w.estimation.bound_mps
                 ),
                 ORANGE,
@@ -539,12 +544,12 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
         if observer {
             let s = vec![
                 Series::new(
-                    "‖F_d − F̂_d‖ (estimation error)",
+                    "‖F_{d} − F̂_{d}‖ (estimation error)",
                     BLACK,
                     indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
                 ),
                 Series::new(
-                    "‖Δ‖ = ‖F_d − F̂_d + F_applied − F_cmd‖",
+                    "‖Δ‖ = ‖F_{d} − F̂_{d} + F_{applied} − F_{cmd}‖",
                     RED,
                     indexed_points(samples, |j, s| {
                         (s.disturbance_n - dhat.at(j) + s.force_applied_n - s.force_cmd_n).length()
@@ -558,7 +563,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
                     w.loop_mismatch.delta_n,
                 ),
                 hline(
-                    format!("δ_d = {:.1} N", w.estimation.delta_n),
+                    format!("δ_{{d}} = {:.1} N", w.estimation.delta_n),
                     ORANGE,
                     w,
                     w.estimation.delta_n,
@@ -573,7 +578,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
     if panels.is_empty() {
         // pid only: its surface-like signal, with no bound from the paper's law.
         panels.push(Panel::new(
-            "‖e_v + K e_p‖ (m/s)",
+            "‖e_{v} + K e_{p}‖ (m/s)",
             runs.iter()
                 .map(|r| {
                     let surface = r.run.sliding_surface_mps();
@@ -602,11 +607,11 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
 pub fn sliding_surface_title(uub: &[UubCheck]) -> String {
     match uub.first() {
         Some(u) => format!(
-            "Sliding surface s = e_v + K_p e_p against its ultimate bound δ/(m λ_min(K_d)), m = {:.0} kg, \
-             λ_min(K_d) = {:.1} 1/s, from t = 0.5 s",
+            "Sliding surface s = e_{{v}} + K_{{p}} e_{{p}} against its ultimate bound δ/(m λ_{{min}}(K_{{d}})), m = {:.0} kg, \
+             λ_{{min}}(K_{{d}}) = {:.1} 1/s, from t = 0.5 s",
             u.mass_kg, u.lambda_min_kd_per_s
         ),
-        None => "The PID's surface-like signal ‖e_v + K e_p‖ (no sliding-mode run, so no ultimate bound)".into(),
+        None => "The PID's surface-like signal ‖e_{v} + K e_{p}‖ (no sliding-mode run, so no ultimate bound)".into(),
     }
 }
 
@@ -633,20 +638,20 @@ pub fn control_force(scenario: &Scenario, runs: &[ControllerRun]) -> TimeSeriesF
             .dashed()
             .width(2),
         );
-        panels.push(Panel::new(format!("F_{axis} (N)"), series).legend(Legend::LowerLeft));
+        panels.push(Panel::new(format!("F_{{{axis}}} (N)"), series).legend(Legend::LowerLeft));
     }
     let t1 = approach_end_s(runs);
     let mut norm: Vec<Series> = runs
         .iter()
         .map(|r| {
-            series_of(r, approach_samples(&r.run), " ‖F_cmd‖", |s| {
+            series_of(r, approach_samples(&r.run), " ‖F_{cmd}‖", |s| {
                 s.force_cmd_n.length()
             })
         })
         .collect();
     norm.push(
         Series::new(
-            format!("{} ‖F_applied‖", main.run.controller),
+            format!("{} ‖F_{{applied}}‖", main.run.controller),
             BLACK,
             plots::points(
                 approach_samples(&main.run),

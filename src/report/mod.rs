@@ -10,6 +10,7 @@
 
 pub mod figures;
 pub mod plots;
+pub mod text;
 
 use crate::metrics::{self, Summary};
 use crate::output::{self, OutputError};

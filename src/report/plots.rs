@@ -15,6 +15,7 @@
 //!
 //! Text is drawn in DejaVu Sans, embedded in the binary: no system font library is needed.
 
+use super::text::TextBackend;
 use crate::output::{OutputError, write_atomic};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -316,8 +317,8 @@ impl TimeSeriesFigure {
     }
 }
 
-/// A drawing area of the in-memory bitmap backend.
-pub type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+/// A drawing area of the in-memory bitmap backend, its text drawn by [`TextBackend`].
+pub type Area<'a> = DrawingArea<TextBackend<BitMapBackend<'a>>, Shift>;
 
 /// Renders a picture of `size_px` drawn by `draw` (on a white background) and returns the PNG bytes.
 pub fn render_png(
@@ -329,7 +330,7 @@ pub fn render_png(
     let (w, h) = size_px;
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        let root = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err(what))?;
         draw(&root)?;
         root.present().map_err(draw_err(what))?;
@@ -355,7 +356,7 @@ pub fn render_svg(
         draw(&root)?;
         root.present().map_err(draw_err(what))?;
     }
-    Ok(svg)
+    Ok(super::text::svg_with_scripts(&svg))
 }
 
 /// The SVG text of a time-series figure.
