@@ -178,6 +178,7 @@ pub fn turbulence_figure(
                 ("sans-serif", 22),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..60.0, -ymax..ymax)
@@ -225,6 +226,7 @@ pub fn turbulence_figure(
                 ("sans-serif", 20),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d((w0..w1).log_scale(), (p0..p1).log_scale())
@@ -336,6 +338,7 @@ pub fn deck_figure(scenario: &Scenario, path: &Path) -> Result<DeckFigures, Plot
                 ("sans-serif", 22),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..2.5, 0.0..smax)
@@ -389,13 +392,16 @@ pub fn deck_figure(scenario: &Scenario, path: &Path) -> Result<DeckFigures, Plot
                     ("sans-serif", 18),
                 )
                 .margin(8)
-                .x_label_area_size(35)
-                .y_label_area_size(60)
+                .margin_right(32)
+                .x_label_area_size(40)
+                .y_label_area_size(72)
                 .build_cartesian_2d(0.0..(n as f64 * dt), -y..y)
                 .map_err(&e)?;
             c.configure_mesh()
-                .x_desc(if i == 2 { "time (s)" } else { "" })
+                .x_desc("time (s)")
+                .y_desc(["heave (m)", "pitch (deg)", "roll (deg)"][i])
                 .label_style(("sans-serif", 14))
+                .axis_desc_style(("sans-serif", 15))
                 .draw()
                 .map_err(&e)?;
             c.draw_series(LineSeries::new(
@@ -455,6 +461,7 @@ pub fn airwake_figure(scenario: &Scenario, path: &Path) -> Result<f64, PlotError
                 ("sans-serif", 18),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(55)
             .build_cartesian_2d(x0..x1, 0.0..20.0)
@@ -494,6 +501,7 @@ pub fn airwake_figure(scenario: &Scenario, path: &Path) -> Result<f64, PlotError
                 ("sans-serif", 18),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(55)
             .build_cartesian_2d(-10.0..60.0, -vmax * 0.5..vmax)

@@ -200,3 +200,170 @@ fn svg_labels_carry_their_scripts_as_tspans() {
     assert_eq!(plain("e^{−λ t} and x_{1}"), "e−λ t and x1");
     assert_eq!(plain("key_path_{unclosed"), "key_path_{unclosed");
 }
+
+/// The legend boxes of a rendered figure: rectangles whose border is the legend's grey (black at 40 % over white,
+/// darker where it crosses a grid line; the axes are black), found as long horizontal runs of it joined by vertical
+/// ones.
+fn legend_boxes(w: u32, h: u32, rgb: &[u8]) -> Vec<(u32, u32, u32, u32)> {
+    let is_border = |x: u32, y: u32| {
+        let i = ((y * w + x) * 3) as usize;
+        rgb[i] == rgb[i + 1] && rgb[i + 1] == rgb[i + 2] && (60..=160).contains(&rgb[i])
+    };
+    let mut boxes = Vec::new();
+    for y in 0..h {
+        let mut x = 0;
+        while x < w {
+            if !is_border(x, y) {
+                x += 1;
+                continue;
+            }
+            let x0 = x;
+            while x < w && is_border(x, y) {
+                x += 1;
+            }
+            let x1 = x - 1;
+            // a top edge: a run of 60 px or more with a left side going down from it
+            if x1 - x0 >= 60 && y + 1 < h && is_border(x0, y + 1) {
+                let mut y1 = y + 1;
+                while y1 + 1 < h && is_border(x0, y1 + 1) {
+                    y1 += 1;
+                }
+                // (plotters leaves the bottom-right corner pixel out)
+                if y1 - y >= 15 && (x0..x1).all(|xx| is_border(xx, y1)) {
+                    boxes.push((x0, y, x1, y1));
+                }
+            }
+        }
+    }
+    boxes
+}
+
+#[test]
+fn legends_are_placed_off_the_drawn_series() {
+    use shipland::report::plots::{BLUE, GREEN, Legend, Panel, Series, TimeSeriesFigure, time_series_png};
+    let line = |a: f64, b: f64| -> Vec<(f64, f64)> {
+        (0..=200).map(|i| (i as f64 * 0.05, a + (b - a) * i as f64 / 200.0)).collect()
+    };
+    let hump: Vec<(f64, f64)> = (0..=200)
+        .map(|i| {
+            let t = i as f64 * 0.05;
+            (t, (-(t - 9.0).powi(2)).exp())
+        })
+        .collect();
+    let cases: Vec<(&str, Vec<Series>, Legend)> = vec![
+        // data through the upper-right corner, where the legend asks to go
+        ("hump at the right", vec![Series::new("a long legend entry, first", GREEN, hump), Series::new("second", BLUE, line(0.0, 0.0))], Legend::UpperRight),
+        // the two diagonals: every corner is taken, so the legend needs room above the data
+        ("crossed diagonals", vec![Series::new("rising diagonal series", GREEN, line(-1.0, 1.0)), Series::new("falling diagonal", BLUE, line(1.0, -1.0))], Legend::LowerLeft),
+    ];
+    for (name, series, legend) in cases {
+        let fig = TimeSeriesFigure {
+            title: name.into(),
+            panels: vec![Panel::new("y (m)", series).legend(legend)],
+            size_px: (800, 420),
+            ..TimeSeriesFigure::default()
+        };
+        let png = time_series_png(name, &fig).unwrap();
+        let (w, h, rgb) = decode(&png);
+        let boxes = legend_boxes(w, h, &rgb);
+        assert_eq!(boxes.len(), 1, "{name}: legend boxes {boxes:?}");
+        let (x0, y0, x1, y1) = boxes[0];
+        // Inside the box, outside its swatch column (8 to 32 px from its left edge), no pixel is a series' colour:
+        // the series' lines (2 px wide) pass neither through the box nor within a pixel of its border.
+        let series_colour = |p: &[u8]| {
+            let (r, g, b) = (p[0] as i32, p[1] as i32, p[2] as i32);
+            (g > r + 60 && g > b + 40) || (b > r + 60 && b > g + 30)
+        };
+        let mut hits = 0;
+        for y in y0.saturating_sub(1)..=(y1 + 1).min(h - 1) {
+            for x in x0.saturating_sub(1)..=(x1 + 1).min(w - 1) {
+                if x >= x0 + 6 && x <= x0 + 34 && y > y0 && y < y1 {
+                    continue;
+                }
+                let i = ((y * w + x) * 3) as usize;
+                if series_colour(&rgb[i..i + 3]) {
+                    hits += 1;
+                }
+            }
+        }
+        assert_eq!(hits, 0, "{name}: {hits} series pixels under the legend at {:?}", boxes[0]);
+        // and the series are drawn: both colours are in the picture
+        let green = rgb.chunks_exact(3).filter(|p| p[1] as i32 > p[0] as i32 + 60 && p[1] as i32 > p[2] as i32 + 40).count();
+        let blue = rgb.chunks_exact(3).filter(|p| p[2] as i32 > p[0] as i32 + 60 && p[2] as i32 > p[1] as i32 + 30).count();
+        assert!(green > 500 && blue > 500, "{name}: green {green}, blue {blue} px");
+    }
+}
+
+#[test]
+fn a_start_up_transient_does_not_set_the_panels_scale() {
+    use shipland::report::plots::{Panel, RED, Series};
+    // 100 N for the first 0.4 s, then a 1 N hump: fitted from 0.5 s the range is the hump's with the 6 % margin
+    let pts: Vec<(f64, f64)> = (0..=1000)
+        .map(|i| {
+            let t = i as f64 * 0.01;
+            (t, if t < 0.4 { 100.0 } else { (t * 0.3).sin().abs() })
+        })
+        .collect();
+    let hi = pts.iter().filter(|p| p.0 >= 0.5).map(|p| p.1).fold(0.0, f64::max);
+    let lo = pts.iter().filter(|p| p.0 >= 0.5).map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let panel = Panel::new("e (N)", vec![Series::new("err", RED, pts)]);
+    let (a, b) = panel.clone().fit_from(0.5).fitted_y_range((0.0, 10.0));
+    let pad = 0.06 * (hi - lo);
+    assert!((a - (lo - pad)).abs() < 1e-12 && (b - (hi + pad)).abs() < 1e-12, "{a} {b}");
+    // without it the transient sets the top
+    assert!(panel.fitted_y_range((0.0, 10.0)).1 > 100.0);
+}
+
+#[test]
+fn the_deck_views_have_equal_aspect() {
+    use shipland::report;
+    use shipland::scenario::{ControllerKind, Scenario};
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("shipland-figures-{}-aspect", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let scenario = Scenario::paper();
+    report::write_report(&dir, &scenario, &[ControllerKind::SmcDob]).unwrap();
+    let (w, h, rgb) = decode(&std::fs::read(dir.join("touchdown.png")).unwrap());
+    let bbox = |want: (u8, u8, u8), tol: i32| {
+        let (mut x0, mut y0, mut x1, mut y1) = (u32::MAX, u32::MAX, 0, 0);
+        for y in h / 2..h {
+            for x in w / 2..w {
+                let i = ((y * w + x) * 3) as usize;
+                let d = (rgb[i] as i32 - want.0 as i32).abs()
+                    + (rgb[i + 1] as i32 - want.1 as i32).abs()
+                    + (rgb[i + 2] as i32 - want.2 as i32).abs();
+                if d <= tol {
+                    (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+                }
+            }
+        }
+        ((x1 - x0 + 1) as f64, (y1 - y0 + 1) as f64)
+    };
+    // The flight deck's fill, inside its 2 px border: length along x, beam across. Equal aspect makes the pixel
+    // spans' ratio the deck's; each span is off by at most a pixel at either end (the border's rounding).
+    let c = &scenario.ship;
+    let (dw, dh) = bbox((205, 212, 222), 0);
+    let want = dh * c.deck_length_m / c.beam_m;
+    assert!(
+        (dw - want).abs() <= 3.0,
+        "deck {dw} × {dh} px: {want:.1} px long for {} × {} m",
+        c.deck_length_m,
+        c.beam_m
+    );
+    // The zoom (and the campaigns' dispersion plots) take their ranges from equal_aspect: the same units per pixel
+    // on both axes, the needed range covered and centred.
+    use shipland::report::plots::equal_aspect;
+    for (need_x, need_y, px) in [
+        ((-0.09, 0.09), (-0.09, 0.09), (198u32, 345u32)),
+        ((-12.0, 12.0), (-8.0, 9.0), (600, 200)),
+    ] {
+        let ((x0, x1), (y0, y1)) = equal_aspect(need_x, need_y, px);
+        let (ux, uy) = ((x1 - x0) / px.0 as f64, (y1 - y0) / px.1 as f64);
+        assert!((ux - uy).abs() <= 1e-12 * ux, "{ux} {uy} per px");
+        assert!(x0 <= need_x.0 && x1 >= need_x.1 && y0 <= need_y.0 && y1 >= need_y.1);
+        assert!(((x0 + x1) - (need_x.0 + need_x.1)).abs() < 1e-12);
+        assert!(((y0 + y1) - (need_y.0 + need_y.1)).abs() < 1e-12);
+        // and one axis is exactly its need: nothing is wasted
+        assert!((x1 - x0 - (need_x.1 - need_x.0)).abs() < 1e-12 || (y1 - y0 - (need_y.1 - need_y.0)).abs() < 1e-12);
+    }
+}

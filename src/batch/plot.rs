@@ -100,12 +100,20 @@ fn panel<DB: DrawingBackend>(
     unit: &str,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let [x0, x1, y0, y1] = range_m.map(|v| v * scale);
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(55)
-        .y_label_area_size(75)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+    // equal aspect, so that the 1σ and 2σ ellipses keep their shape: the caption first (drawn once), then the chart
+    // built once to measure its plotting area and again on the ranges that give both axes the same scale
+    let body = area.titled(caption, ("sans-serif", 24))?;
+    let build = |xr: (f64, f64), yr: (f64, f64)| {
+        ChartBuilder::on(&body)
+            .margin(15)
+            .margin_right(30)
+            .x_label_area_size(55)
+            .y_label_area_size(75)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+    };
+    let plot_px = build((x0, x1), (y0, y1))?.plotting_area().dim_in_pixel();
+    let (xr, yr) = crate::report::plots::equal_aspect((x0, x1), (y0, y1), plot_px);
+    let mut chart = build(xr, yr)?;
     chart
         .configure_mesh()
         .x_desc(format!("along the deck, forward of the target ({unit})"))

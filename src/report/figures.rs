@@ -433,7 +433,9 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
                 RED,
                 indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
             )],
-        ));
+        )
+        // the observer's start-up transient (before it converges, where the UUB check starts) is clipped, not the scale
+        .fit_from(super::OBSERVER_CONVERGENCE_S));
     }
     let title = match obs {
         Some(o) => format!(
@@ -1172,33 +1174,27 @@ fn deck_top_view<DB: DrawingBackend>(
         -hb - c.target_from_stern_m[1],
         hb - c.target_from_stern_m[1],
     );
-    // keep the deck's aspect ratio roughly true in the cell
-    let (w, h) = area.dim_in_pixel();
-    let (xr, yr) = if let Some(h) = zoom_half_m {
-        ((-h, h), (-h, h))
-    } else {
-        let sx = (x1 - x0 + 4.0) / (w as f64 - 110.0);
-        let sy = (y1 - y0 + 4.0) / (h as f64 - 100.0);
-        let s = sx.max(sy);
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let (hx, hy) = (0.5 * s * (w as f64 - 110.0), 0.5 * s * (h as f64 - 100.0));
-        ((cx - hx, cx + hx), (cy - hy, cy + hy))
+    // equal aspect: a metre along the deck spans as many pixels as a metre across it
+    let need = match zoom_half_m {
+        Some(h) => ((-h, h), (-h, h)),
+        None => ((x0 - 2.0, x1 + 2.0), (y0 - 2.0, y1 + 2.0)),
     };
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .caption(
-            match zoom_half_m {
-                Some(h) => format!("Zoom: ±{:.0} cm around the target", 100.0 * h),
-                None => {
-                    "Top view of the flight deck (deck frame, origin at the target)".to_string()
-                }
-            },
-            font(17),
-        )
-        .x_label_area_size(44)
-        .y_label_area_size(60)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-        .map_err(&e)?;
+    let caption = match zoom_half_m {
+        Some(h) => format!("Zoom: ±{:.0} cm around the target", 100.0 * h),
+        None => "Top view of the flight deck (deck frame, origin at the target)".to_string(),
+    };
+    let body = area.titled(&caption, font(17)).map_err(&e)?;
+    let build = |xr: (f64, f64), yr: (f64, f64)| {
+        ChartBuilder::on(&body)
+            .margin(8)
+            .margin_right(20)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+    };
+    let plot_px = build(need.0, need.1).map_err(&e)?.plotting_area().dim_in_pixel();
+    let (xr, yr) = plots::equal_aspect(need.0, need.1, plot_px);
+    let mut chart = build(xr, yr).map_err(&e)?;
     chart
         .configure_mesh()
         .light_line_style(RGBColor(240, 240, 240))

@@ -176,6 +176,9 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Where the legend goes.
     pub legend: Legend,
+    /// The fitted y range looks at the points from this time on (a start-up transient before it is drawn clipped
+    /// at the panel's edge instead of setting the scale); `None`: all.
+    pub fit_from_s: Option<f64>,
 }
 
 impl Panel {
@@ -186,7 +189,14 @@ impl Panel {
             series,
             y_range: None,
             legend: Legend::UpperRight,
+            fit_from_s: None,
         }
+    }
+
+    /// The same panel with its y range fitted to the points from `t_s` on.
+    pub fn fit_from(mut self, t_s: f64) -> Panel {
+        self.fit_from_s = Some(t_s);
+        self
     }
 
     /// The same panel with its legend elsewhere.
@@ -207,9 +217,10 @@ impl Panel {
             return r;
         }
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let from = self.fit_from_s.map_or(x_range.0, |t| t.max(x_range.0));
         for s in &self.series {
             for &(x, y) in &s.points {
-                if x >= x_range.0 && x <= x_range.1 && y.is_finite() {
+                if x >= from && x <= x_range.1 && y.is_finite() {
                     lo = lo.min(y);
                     hi = hi.max(y);
                 }
@@ -396,12 +407,42 @@ pub fn draw_panel<DB: DrawingBackend>(
 ) -> Result<(), PlotError> {
     let e = draw_err(what);
     let (y0, y1) = panel.fitted_y_range(x_range);
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .x_label_area_size(if x_label.is_some() { 48 } else { 26 })
-        .y_label_area_size(92)
-        .build_cartesian_2d(x_range.0..x_range.1, y0..y1)
-        .map_err(&e)?;
+    let build = |y1: f64| {
+        ChartBuilder::on(area)
+            .margin(8)
+            // room for the last tick label, centred on the axis' end
+            .margin_right(26)
+            .x_label_area_size(if x_label.is_some() { 48 } else { 26 })
+            .y_label_area_size(92)
+            .build_cartesian_2d(x_range.0..x_range.1, y0..y1)
+    };
+    // The legend goes in the first corner (the panel's choice first) where it covers no series nor a label; where
+    // every corner is taken, the y range grows until the band above the data holds it.
+    let legend = legend_entries(panel);
+    let mut placement = None;
+    let mut y1 = y1;
+    if !legend.is_empty() && panel.legend != Legend::Hidden {
+        let chart = build(y1).map_err(&e)?;
+        let (w, h) = legend_size(&legend);
+        let plot = chart.plotting_area().get_pixel_range();
+        let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| chart.backend_coord(&p));
+        placement = free_corner(panel.legend, (plot.0.start, plot.1.start, plot.0.end, plot.1.end), (w, h), &obstacles);
+        if placement.is_none() && panel.y_range.is_none() {
+            let plot_h = (plot.1.end - plot.1.start) as f64;
+            let band = (h + 2 * LEGEND_INSET_PX) as f64;
+            if plot_h > band + 20.0 {
+                y1 = y0 + (y1 - y0) * plot_h / (plot_h - band);
+                let chart = build(y1).map_err(&e)?;
+                let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| chart.backend_coord(&p));
+                placement = free_corner(panel.legend, (plot.0.start, plot.1.start, plot.0.end, plot.1.end), (w, h), &obstacles);
+            }
+        }
+        // nothing free even so: the panel's own corner
+        if placement.is_none() {
+            placement = Some(corner(panel.legend, (plot.0.start, plot.1.start, plot.0.end, plot.1.end), (w, h)));
+        }
+    }
+    let mut chart = build(y1).map_err(&e)?;
     let (dx, dy) = (
         tick_decimals(x_range.1 - x_range.0, 12),
         tick_decimals(y1 - y0, 6),
@@ -469,51 +510,226 @@ pub fn draw_panel<DB: DrawingBackend>(
             .map_err(&e)?;
     }
 
-    let mut labelled = false;
     for s in &panel.series {
-        let pts = decimate(&s.points, |p| chart.backend_coord(&p));
+        // plotters does not clip lines to the plot: what lies outside the range runs along its edge
+        let clipped: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x, y.clamp(y0, y1))).collect();
+        let pts = decimate(&clipped, |p| chart.backend_coord(&p));
         let style = s.color.stroke_width(s.width_px);
-        let anno = match s.line {
+        match s.line {
             LineKind::Solid => chart.draw_series(LineSeries::new(pts, style)),
             LineKind::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, style)),
         }
         .map_err(&e)?;
-        if !s.label.is_empty() {
-            labelled = true;
-            let (color, width, line) = (s.color, s.width_px.max(2), s.line);
-            anno.label(s.label.clone()).legend(move |(x, y)| {
-                let st = color.stroke_width(width);
-                match line {
-                    LineKind::Solid => PathElement::new(vec![(x, y), (x + 24, y)], st).into_dyn(),
-                    LineKind::Dashed => plotters::element::DashedPathElement::new(
-                        vec![(x, y), (x + 24, y)],
-                        7,
-                        4,
-                        st,
-                    )
-                    .into_dyn(),
-                }
-            });
-        }
     }
-    let position = match panel.legend {
-        Legend::UpperRight => Some(SeriesLabelPosition::UpperRight),
-        Legend::UpperLeft => Some(SeriesLabelPosition::UpperLeft),
-        Legend::LowerLeft => Some(SeriesLabelPosition::LowerLeft),
-        Legend::LowerRight => Some(SeriesLabelPosition::LowerRight),
-        Legend::Hidden => None,
-    };
-    if let (true, Some(position)) = (labelled, position) {
-        chart
-            .configure_series_labels()
-            .position(position)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.4))
-            .label_font(font(15))
-            .draw()
-            .map_err(&e)?;
+    if let Some(rect) = placement {
+        draw_legend(what, area, &legend, rect)?;
     }
     Ok(())
+}
+
+/// The legend's text size.
+pub const LEGEND_FONT_PX: u32 = 15;
+/// The legend's distance from the plot's edge.
+pub const LEGEND_INSET_PX: i32 = 6;
+const LEGEND_MARGIN_PX: i32 = 8;
+const LEGEND_SWATCH_PX: i32 = 24;
+
+/// The labelled series of a panel: (label, colour, width, line).
+fn legend_entries(panel: &Panel) -> Vec<(&str, RGBColor, u32, LineKind)> {
+    panel
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| (s.label.as_str(), s.color, s.width_px.max(2), s.line))
+        .collect()
+}
+
+fn legend_row_px() -> i32 {
+    (super::text::layout("Ag", LEGEND_FONT_PX as f32).height_px() * 1.15).ceil() as i32
+}
+
+/// The legend box's size in pixels.
+fn legend_size(entries: &[(&str, RGBColor, u32, LineKind)]) -> (i32, i32) {
+    let text_w = entries
+        .iter()
+        .map(|(l, ..)| super::text::layout(l, LEGEND_FONT_PX as f32).width_px.ceil() as i32)
+        .max()
+        .unwrap_or(0);
+    (
+        text_w + LEGEND_SWATCH_PX + 3 * LEGEND_MARGIN_PX,
+        entries.len() as i32 * legend_row_px() + LEGEND_MARGIN_PX,
+    )
+}
+
+/// A pixel rectangle (x0, y0, x1, y1), inclusive.
+pub type PxRect = (i32, i32, i32, i32);
+
+/// The legend's rectangle in a corner of the plot `plot`.
+fn corner(at: Legend, plot: PxRect, (w, h): (i32, i32)) -> PxRect {
+    let i = LEGEND_INSET_PX;
+    let (x0, y0) = match at {
+        Legend::UpperLeft => (plot.0 + i, plot.1 + i),
+        Legend::LowerLeft => (plot.0 + i, plot.3 - i - h),
+        Legend::LowerRight => (plot.2 - i - w, plot.3 - i - h),
+        Legend::UpperRight | Legend::Hidden => (plot.2 - i - w, plot.1 + i),
+    };
+    (x0, y0, x0 + w, y0 + h)
+}
+
+/// What the legend must not cover, in pixels: each series' segments (with its half width) and the boxes of the
+/// windows' and markers' labels.
+pub enum Obstacle {
+    /// A line from one point to another, `half_width` px each side.
+    Segment((i32, i32), (i32, i32), i32),
+    /// A rectangle.
+    Rect(PxRect),
+}
+
+fn panel_obstacles(
+    panel: &Panel,
+    (x_range, y_top): ((f64, f64), f64),
+    windows: &[Window],
+    markers: &[Marker],
+    to_px: impl Fn((f64, f64)) -> (i32, i32),
+) -> Vec<Obstacle> {
+    let mut out = Vec::new();
+    for s in &panel.series {
+        let pts = decimate(&s.points, &to_px);
+        let hw = (s.width_px as i32 + 1) / 2 + 1;
+        for w in pts.windows(2) {
+            out.push(Obstacle::Segment(to_px(w[0]), to_px(w[1]), hw));
+        }
+        if let [p] = pts.as_slice() {
+            let q = to_px(*p);
+            out.push(Obstacle::Segment(q, q, hw));
+        }
+    }
+    let label_box = |x: f64, text: &str, size: f32, right: bool| {
+        let (px, py) = to_px((x, y_top));
+        let l = super::text::layout(text, size);
+        let w = l.width_px.ceil() as i32;
+        let h = l.height_px().ceil() as i32;
+        if right { (px - w, py, px, py + h) } else { (px, py, px + w, py + h) }
+    };
+    for w in windows {
+        if w.end_s > x_range.0 && w.start_s < x_range.1 {
+            out.push(Obstacle::Rect(label_box(w.start_s.max(x_range.0), &w.label, 16.0, false)));
+        }
+    }
+    for m in markers {
+        if m.t_s >= x_range.0 && m.t_s <= x_range.1 {
+            out.push(Obstacle::Rect(label_box(m.t_s, &m.label, 15.0, true)));
+        }
+    }
+    out
+}
+
+/// Whether a segment (thickened by `hw`) meets the rectangle `r`.
+fn segment_meets(a: (i32, i32), b: (i32, i32), hw: i32, r: PxRect) -> bool {
+    let (x0, y0, x1, y1) = ((r.0 - hw) as f64, (r.1 - hw) as f64, (r.2 + hw) as f64, (r.3 + hw) as f64);
+    // Liang–Barsky clipping of the segment to the grown rectangle
+    let (ax, ay) = (a.0 as f64, a.1 as f64);
+    let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, ax - x0), (dx, x1 - ax), (-dy, ay - y0), (dy, y1 - ay)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Whether the rectangle `r` is clear of every obstacle.
+pub fn clear_of(r: PxRect, obstacles: &[Obstacle]) -> bool {
+    obstacles.iter().all(|o| match *o {
+        Obstacle::Segment(a, b, hw) => !segment_meets(a, b, hw, r),
+        Obstacle::Rect(q) => q.2 < r.0 || q.0 > r.2 || q.3 < r.1 || q.1 > r.3,
+    })
+}
+
+/// The first corner (`preferred` first, then upper right, upper left, lower right, lower left) where a legend of
+/// `size` covers nothing.
+fn free_corner(
+    preferred: Legend,
+    plot: PxRect,
+    size: (i32, i32),
+    obstacles: &[Obstacle],
+) -> Option<PxRect> {
+    [
+        preferred,
+        Legend::UpperRight,
+        Legend::UpperLeft,
+        Legend::LowerRight,
+        Legend::LowerLeft,
+    ]
+    .into_iter()
+    .map(|c| corner(c, plot, size))
+    .find(|&r| clear_of(r, obstacles))
+}
+
+/// Draws a legend box at `rect` (pixels of `area`): a swatch of each series' line and its label.
+fn draw_legend<DB: DrawingBackend>(
+    what: &str,
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(&str, RGBColor, u32, LineKind)],
+    rect: PxRect,
+) -> Result<(), PlotError> {
+    let e = draw_err(what);
+    // `rect` is in the backend's pixels, the area's coordinates are from its corner
+    let base = area.get_base_pixel();
+    let rect = (rect.0 - base.0, rect.1 - base.1, rect.2 - base.0, rect.3 - base.1);
+    area.draw(&Rectangle::new([(rect.0, rect.1), (rect.2, rect.3)], WHITE.mix(0.9).filled()))
+        .map_err(&e)?;
+    area.draw(&Rectangle::new([(rect.0, rect.1), (rect.2, rect.3)], BLACK.mix(0.4)))
+        .map_err(&e)?;
+    let row = legend_row_px();
+    for (k, &(label, color, width, line)) in entries.iter().enumerate() {
+        let y = rect.1 + LEGEND_MARGIN_PX / 2 + row * k as i32 + row / 2;
+        let x = rect.0 + LEGEND_MARGIN_PX;
+        let st = color.stroke_width(width);
+        let swatch = vec![(x, y), (x + LEGEND_SWATCH_PX, y)];
+        match line {
+            LineKind::Solid => area.draw(&PathElement::new(swatch, st)),
+            LineKind::Dashed => area.draw(&plotters::element::DashedPathElement::new(swatch, 7, 4, st)),
+        }
+        .map_err(&e)?;
+        area.draw(&Text::new(
+            label.to_string(),
+            (x + LEGEND_SWATCH_PX + LEGEND_MARGIN_PX, y),
+            font(LEGEND_FONT_PX).pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+        ))
+        .map_err(&e)?;
+    }
+    Ok(())
+}
+
+/// Ranges for an equal-aspect plot: each covers its `need` range and is centred on it, and the one with room to
+/// spare grows so that a unit spans as many pixels along x as along y in a plot area of `plot_px` pixels.
+pub fn equal_aspect(
+    x_need: (f64, f64),
+    y_need: (f64, f64),
+    plot_px: (u32, u32),
+) -> ((f64, f64), (f64, f64)) {
+    let (w, h) = (plot_px.0.max(1) as f64, plot_px.1.max(1) as f64);
+    let units_per_px = ((x_need.1 - x_need.0) / w).max((y_need.1 - y_need.0) / h);
+    let (cx, cy) = (0.5 * (x_need.0 + x_need.1), 0.5 * (y_need.0 + y_need.1));
+    let (hx, hy) = (0.5 * units_per_px * w, 0.5 * units_per_px * h);
+    ((cx - hx, cx + hx), (cy - hy, cy + hy))
 }
 
 /// Decimals that tell apart ticks about `span / n` apart.
