@@ -870,6 +870,8 @@ fn real_main(cli: Cli) -> Result<()> {
                 "write over it with --force, or use a new folder",
             )?;
             let guard = output::OutDir::create(&out)?;
+            // one writer at a time: a second sweep or campaign into this folder is refused while this one runs
+            let lock = shipland::batch::campaign::FolderLock::acquire(&out)?;
             let points = sweep::run(&opts)?;
             let mut s = shipland::overrides::scenario_with_overrides(&text, &origin, &sets)?;
             if let Some(seed) = scenario.seed {
@@ -880,6 +882,7 @@ fn real_main(cli: Cli) -> Result<()> {
                 manifest = manifest.controller(kind.name());
             }
             provenance::write(&out, Some(&s), &manifest)?;
+            drop(lock);
             guard.keep();
             if !quiet {
                 for p in &points {

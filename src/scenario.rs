@@ -281,7 +281,7 @@ pub struct SimulationConfig {
     pub log_rate_hz: f64,
     /// The run stops with `timeout` if no touchdown has happened by then.
     pub end_time_s: f64,
-    /// How long the run goes on after first contact (bounces, slide).
+    /// How long the run goes on after first contact (bounces, slide), rounded up to the next log instant.
     #[serde(default = "default_post_touchdown")]
     pub post_touchdown_s: f64,
     /// Seed of every random process in the run.

@@ -501,3 +501,56 @@ fn the_sliding_surface_title_claims_no_bound_for_pid_alone() {
         "{t}"
     );
 }
+
+/// `trajectory.csv`'s last row was 2 ms after the one before (the run stopped `post_touchdown_s` after a contact
+/// between log instants): the run now ends on a log instant, so every row is one log period after its predecessor,
+/// the last row is the state at the end of the run (`summary.json`'s `sim_time_s`), and the earlier rows are
+/// unchanged (the extra steps only come after them).
+#[test]
+fn every_trajectory_row_is_at_the_log_rate_and_the_last_is_the_runs_end() {
+    let out = scratch("share", "log-rate");
+    let o = sh(&["run", "--preset", "paper"], &out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = String::from_utf8(read(&out.join("trajectory.csv"))).unwrap();
+    let t: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    // the paper preset logs at 100 Hz; t_s is written with 6 decimals, so a period is 0.01 s to 1e-6
+    for (i, w) in t.windows(2).enumerate() {
+        assert!((w[1] - w[0] - 0.01).abs() < 2e-6, "row {}: t {} after {}", i + 2, w[1], w[0]);
+    }
+    let s = json(&out.join("summary.json"));
+    let end = s["sim_time_s"].as_f64().unwrap();
+    assert!((t.last().unwrap() - end).abs() < 1e-6, "last row {} vs end {end}", t.last().unwrap());
+    // 3 s after contact, at most one log period more
+    let contact = s["touchdown"]["time_s"].as_f64().unwrap();
+    assert!(end - contact >= 3.0 - 1e-9 && end - contact < 3.01 + 1e-9, "{contact} → {end}");
+}
+
+/// Two processes cannot write one sweep folder at once: while another holds its lock (here this test, through the
+/// same `FolderLock` a campaign takes), `sweep` into it is refused with exit 2 naming the holder; once the lock is
+/// released the same command runs, and leaves no lock file behind.
+#[test]
+fn a_sweep_folder_is_locked_while_it_is_written() {
+    let d = scratch("share", "sweep-lock");
+    let args = [
+        "sweep", "--preset", "paper", "--controller", "smc", "--grid", "controller.kd=2.0,4.0", "--runs", "1",
+        "--seed", "2", "--threads", "1", "--force",
+    ];
+    let lock = shipland::batch::campaign::FolderLock::acquire(&d).unwrap();
+    let o = sh(&args, &d);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let msg = stderr(&o);
+    assert!(
+        msg.contains("is writing to") && msg.contains(&format!("process {}", std::process::id())),
+        "{msg}"
+    );
+    assert!(!d.join("sweep.csv").exists(), "the refused sweep wrote its table");
+    drop(lock);
+    let o = sh(&args, &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(d.join("sweep.csv").exists());
+    assert!(!d.join(shipland::batch::campaign::LOCK).exists(), "the lock file stayed");
+}

@@ -117,14 +117,16 @@ pub fn max_threads() -> usize {
     (4 * std::thread::available_parallelism().map_or(1, |n| n.get())).clamp(1, 256)
 }
 
-/// An exclusive lock on a result folder, held while a campaign writes there; the lock file is removed on drop.
-struct FolderLock {
+/// An exclusive lock on a result folder, held while a campaign or a sweep writes there; the lock file is removed on
+/// drop. A second process that asks for it gets [`BatchError::Busy`].
+pub struct FolderLock {
     path: PathBuf,
     _file: std::fs::File,
 }
 
 impl FolderLock {
-    fn acquire(dir: &Path) -> Result<FolderLock, BatchError> {
+    /// Takes the lock of `dir` (an existing folder), or says which process holds it.
+    pub fn acquire(dir: &Path) -> Result<FolderLock, BatchError> {
         let path = dir.join(LOCK);
         let io_err = |source| {
             BatchError::Output(OutputError::File {

@@ -220,7 +220,11 @@ impl Sim {
         self.reason = reason;
         self.mode = Mode::Touchdown;
         self.in_contact = true;
-        self.stop_at_s = t + self.scenario.simulation.post_touchdown_s;
+        // the run ends on a log instant, so the last row of trajectory.csv is one log period after the one before
+        // (ending exactly `post_touchdown_s` after contact left it a physics step or two after its predecessor)
+        let log_period_s = self.steps_per_log as f64 * self.dt_s;
+        let end_s = t + self.scenario.simulation.post_touchdown_s;
+        self.stop_at_s = (end_s / log_period_s - 1e-9).ceil() * log_period_s;
         self.vehicle.touch_down();
     }
 
