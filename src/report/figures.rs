@@ -1076,8 +1076,7 @@ fn touchdown<DB: DrawingBackend>(
                 "heave (m)",
                 BLACK,
                 plots::points(&main, |s| s.t_s, |s| s.deck_heave_m),
-            )
-            .width(3),
+            ),
             Series::new(
                 "pitch (deg)",
                 ORANGE,
