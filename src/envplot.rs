@@ -2,6 +2,7 @@
 //! analytic Dryden or von Kármán spectrum, the sea-state-5 wave spectrum with the deck's heave, pitch and roll, and
 //! the hangar airwake's profiles. Written by `shipland env-plots --out DIR` (PNG, text in the embedded DejaVu Sans).
 
+use crate::report::text::TextBackend;
 use crate::output::OutputError;
 use crate::psd::{mean_variance, welch};
 use crate::scenario::{Scenario, TurbulenceIntensity, WaveSpectrumKind};
@@ -42,7 +43,7 @@ fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
 fn atomic_png(
     path: &Path,
     size: (u32, u32),
-    draw: impl FnOnce(&DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), PlotError>,
+    draw: impl FnOnce(&crate::report::plots::Area) -> Result<(), PlotError>,
 ) -> Result<(), PlotError> {
     let plot_err = |e: crate::report::plots::PlotError| PlotError::Draw {
         path: path.to_path_buf(),
@@ -53,7 +54,7 @@ fn atomic_png(
     let (w, h) = size;
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+        let root = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, size)).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err(path))?;
         draw(&root)?;
         root.present().map_err(draw_err(path))?;
@@ -177,6 +178,7 @@ pub fn turbulence_figure(
                 ("sans-serif", 22),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..60.0, -ymax..ymax)
@@ -218,12 +220,13 @@ pub fn turbulence_figure(
         let mut c = ChartBuilder::on(&bottom)
             .caption(
                 format!(
-                    "Welch PSD of 2^18 samples at 20 Hz (dots) vs the analytic {name} spectrum (lines); variance / σ² = {:.3} / {:.3} / {:.3}",
+                    "Welch PSD of 2^{{18}} samples at 20 Hz (dots) vs the analytic {name} spectrum (lines); variance / σ² = {:.3} / {:.3} / {:.3}",
                     ratio[0], ratio[1], ratio[2]
                 ),
                 ("sans-serif", 20),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(45)
             .y_label_area_size(70)
             .build_cartesian_2d((w0..w1).log_scale(), (p0..p1).log_scale())
@@ -262,7 +265,7 @@ pub fn turbulence_figure(
                 col.stroke_width(1),
             ))
             .map_err(&e)?
-            .label(["Φ_u", "Φ_v", "Φ_w"][i])
+            .label(["Φ_{u}", "Φ_{v}", "Φ_{w}"][i])
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], col.stroke_width(3)));
         }
         c.configure_series_labels()
@@ -329,12 +332,13 @@ pub fn deck_figure(scenario: &Scenario, path: &Path) -> Result<DeckFigures, Plot
         let mut c = ChartBuilder::on(&top)
             .caption(
                 format!(
-                    "Sea state 5: Hs = {hs} m, T0 = {t0} s (ω_p = {wp:.3} rad/s); ∫S dω = Hs²/16 = {:.3} m²",
+                    "Sea state 5: Hs = {hs} m, T0 = {t0} s (ω_{{p}} = {wp:.3} rad/s); ∫S dω = Hs²/16 = {:.3} m²",
                     hs * hs / 16.0
                 ),
                 ("sans-serif", 22),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..2.5, 0.0..smax)
@@ -388,13 +392,16 @@ pub fn deck_figure(scenario: &Scenario, path: &Path) -> Result<DeckFigures, Plot
                     ("sans-serif", 18),
                 )
                 .margin(8)
-                .x_label_area_size(35)
-                .y_label_area_size(60)
+                .margin_right(32)
+                .x_label_area_size(40)
+                .y_label_area_size(72)
                 .build_cartesian_2d(0.0..(n as f64 * dt), -y..y)
                 .map_err(&e)?;
             c.configure_mesh()
-                .x_desc(if i == 2 { "time (s)" } else { "" })
+                .x_desc("time (s)")
+                .y_desc(["heave (m)", "pitch (deg)", "roll (deg)"][i])
                 .label_style(("sans-serif", 14))
+                .axis_desc_style(("sans-serif", 15))
                 .draw()
                 .map_err(&e)?;
             c.draw_series(LineSeries::new(
@@ -454,6 +461,7 @@ pub fn airwake_figure(scenario: &Scenario, path: &Path) -> Result<f64, PlotError
                 ("sans-serif", 18),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(55)
             .build_cartesian_2d(x0..x1, 0.0..20.0)
@@ -493,6 +501,7 @@ pub fn airwake_figure(scenario: &Scenario, path: &Path) -> Result<f64, PlotError
                 ("sans-serif", 18),
             )
             .margin(12)
+            .margin_right(32)
             .x_label_area_size(40)
             .y_label_area_size(55)
             .build_cartesian_2d(-10.0..60.0, -vmax * 0.5..vmax)

@@ -353,8 +353,13 @@ fn per_axis_figure(
 ) -> TimeSeriesFigure {
     let mut panels = Vec::new();
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        // "e_{p}" and x: "e_{p,x}", one subscript
+        let label = match symbol.strip_suffix('}') {
+            Some(head) => format!("{head},{axis}}} ({unit})"),
+            None => format!("{symbol}_{{{axis}}} ({unit})"),
+        };
         panels.push(Panel::new(
-            format!("{symbol}_{axis} ({unit})"),
+            label,
             runs.iter()
                 .map(|r| series_of(r, approach_samples(&r.run), "", move |s| f(s)[i]))
                 .collect(),
@@ -380,9 +385,9 @@ fn per_axis_figure(
 /// `tracking_error.png`: e_p per axis and its norm.
 pub fn tracking_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
     per_axis_figure(
-        "Position tracking error e_p = p − p_d (centre of mass, world frame) until first contact",
+        "Position tracking error e_{p} = p − p_{d} (centre of mass, world frame) until first contact",
         runs,
-        "e_p",
+        "e_{p}",
         "m",
         |s| s.error_m,
     )
@@ -391,9 +396,9 @@ pub fn tracking_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
 /// `velocity_error.png`: e_v per axis and its norm.
 pub fn velocity_error(runs: &[ControllerRun]) -> TimeSeriesFigure {
     per_axis_figure(
-        "Velocity tracking error e_v = v − v_d (world frame) until first contact",
+        "Velocity tracking error e_{v} = v − v_{d} (world frame) until first contact",
         runs,
-        "e_v",
+        "e_{v}",
         "m/s",
         |s| s.velocity_mps - s.ref_velocity_mps,
     )
@@ -408,14 +413,14 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
     let mut panels = Vec::new();
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         let mut series = vec![Series::new(
-            "true F_d (drag)",
+            "true F_{d} (drag)",
             BLACK,
             plots::points(samples, |s| s.t_s, |s| s.disturbance_n[i]),
         )];
         if obs.is_some() {
             series.push(
                 Series::new(
-                    "estimate F̂_d",
+                    "estimate F̂_{d}",
                     GREEN,
                     indexed_points(samples, |j, _| dhat.at(j)[i]),
                 )
@@ -423,17 +428,19 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
                 .width(3),
             );
         }
-        panels.push(Panel::new(format!("F_d,{axis} (N)"), series));
+        panels.push(Panel::new(format!("F_{{d,{axis}}} (N)"), series));
     }
     if obs.is_some() {
         panels.push(Panel::new(
-            "‖F_d − F̂_d‖ (N)",
+            "‖F_{d} − F̂_{d}‖ (N)",
             vec![Series::new(
                 "estimation error",
                 RED,
                 indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
             )],
-        ));
+        )
+        // the observer's start-up transient (before it converges, where the UUB check starts) is clipped, not the scale
+        .fit_from(super::OBSERVER_CONVERGENCE_S));
     }
     let title = match obs {
         Some(o) => format!(
@@ -486,7 +493,7 @@ fn envelope_series(u: &UubCheck, samples: &[Sample]) -> Option<Series> {
         .collect();
     Some(
         Series::new(
-            "envelope ‖s(t₀)‖e^{−λ(t−t₀)} + δ/(mλ)(1 − e^{−λ(t−t₀)})",
+            "envelope ‖s(t₀)‖ exp(−λ(t−t₀)) + δ/(mλ) (1 − exp(−λ(t−t₀)))",
             RED,
             pts,
         )
@@ -527,7 +534,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
         if observer {
             series.push(hline(
                 format!(
-                    "δ_d/(m λ) = {:.3} m/s (estimation error alone)",
+                    "δ_{{d}}/(m λ) = {:.3} m/s (estimation error alone)",
                     w.estimation.bound_mps
                 ),
                 ORANGE,
@@ -544,12 +551,12 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
         if observer {
             let s = vec![
                 Series::new(
-                    "‖F_d − F̂_d‖ (estimation error)",
+                    "‖F_{d} − F̂_{d}‖ (estimation error)",
                     BLACK,
                     indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
                 ),
                 Series::new(
-                    "‖Δ‖ = ‖F_d − F̂_d + F_applied − F_cmd‖",
+                    "‖Δ‖ = ‖F_{d} − F̂_{d} + F_{applied} − F_{cmd}‖",
                     RED,
                     indexed_points(samples, |j, s| {
                         (s.disturbance_n - dhat.at(j) + s.force_applied_n - s.force_cmd_n).length()
@@ -563,7 +570,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
                     w.loop_mismatch.delta_n,
                 ),
                 hline(
-                    format!("δ_d = {:.1} N", w.estimation.delta_n),
+                    format!("δ_{{d}} = {:.1} N", w.estimation.delta_n),
                     ORANGE,
                     w,
                     w.estimation.delta_n,
@@ -578,7 +585,7 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
     if panels.is_empty() {
         // pid only: its surface-like signal, with no bound from the paper's law.
         panels.push(Panel::new(
-            "‖e_v + K e_p‖ (m/s)",
+            "‖e_{v} + K e_{p}‖ (m/s)",
             runs.iter()
                 .map(|r| {
                     let surface = r.run.sliding_surface_mps();
@@ -607,11 +614,11 @@ pub fn sliding_surface(runs: &[ControllerRun], uub: &[UubCheck]) -> TimeSeriesFi
 pub fn sliding_surface_title(uub: &[UubCheck]) -> String {
     match uub.first() {
         Some(u) => format!(
-            "Sliding surface s = e_v + K_p e_p against its ultimate bound δ/(m λ_min(K_d)), m = {:.0} kg, \
-             λ_min(K_d) = {:.1} 1/s, from t = 0.5 s",
+            "Sliding surface s = e_{{v}} + K_{{p}} e_{{p}} against its ultimate bound δ/(m λ_{{min}}(K_{{d}})), m = {:.0} kg, \
+             λ_{{min}}(K_{{d}}) = {:.1} 1/s, from t = 0.5 s",
             u.mass_kg, u.lambda_min_kd_per_s
         ),
-        None => "The PID's surface-like signal ‖e_v + K e_p‖ (no sliding-mode run, so no ultimate bound)".into(),
+        None => "The PID's surface-like signal ‖e_{v} + K e_{p}‖ (no sliding-mode run, so no ultimate bound)".into(),
     }
 }
 
@@ -638,20 +645,20 @@ pub fn control_force(scenario: &Scenario, runs: &[ControllerRun]) -> TimeSeriesF
             .dashed()
             .width(2),
         );
-        panels.push(Panel::new(format!("F_{axis} (N)"), series).legend(Legend::LowerLeft));
+        panels.push(Panel::new(format!("F_{{{axis}}} (N)"), series).legend(Legend::LowerLeft));
     }
     let t1 = approach_end_s(runs);
     let mut norm: Vec<Series> = runs
         .iter()
         .map(|r| {
-            series_of(r, approach_samples(&r.run), " ‖F_cmd‖", |s| {
+            series_of(r, approach_samples(&r.run), " ‖F_{cmd}‖", |s| {
                 s.force_cmd_n.length()
             })
         })
         .collect();
     norm.push(
         Series::new(
-            format!("{} ‖F_applied‖", main.run.controller),
+            format!("{} ‖F_{{applied}}‖", main.run.controller),
             BLACK,
             plots::points(
                 approach_samples(&main.run),
@@ -1074,8 +1081,7 @@ fn touchdown<DB: DrawingBackend>(
                 "heave (m)",
                 BLACK,
                 plots::points(&main, |s| s.t_s, |s| s.deck_heave_m),
-            )
-            .width(3),
+            ),
             Series::new(
                 "pitch (deg)",
                 ORANGE,
@@ -1172,33 +1178,27 @@ fn deck_top_view<DB: DrawingBackend>(
         -hb - c.target_from_stern_m[1],
         hb - c.target_from_stern_m[1],
     );
-    // keep the deck's aspect ratio roughly true in the cell
-    let (w, h) = area.dim_in_pixel();
-    let (xr, yr) = if let Some(h) = zoom_half_m {
-        ((-h, h), (-h, h))
-    } else {
-        let sx = (x1 - x0 + 4.0) / (w as f64 - 110.0);
-        let sy = (y1 - y0 + 4.0) / (h as f64 - 100.0);
-        let s = sx.max(sy);
-        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let (hx, hy) = (0.5 * s * (w as f64 - 110.0), 0.5 * s * (h as f64 - 100.0));
-        ((cx - hx, cx + hx), (cy - hy, cy + hy))
+    // equal aspect: a metre along the deck spans as many pixels as a metre across it
+    let need = match zoom_half_m {
+        Some(h) => ((-h, h), (-h, h)),
+        None => ((x0 - 2.0, x1 + 2.0), (y0 - 2.0, y1 + 2.0)),
     };
-    let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .caption(
-            match zoom_half_m {
-                Some(h) => format!("Zoom: ±{:.0} cm around the target", 100.0 * h),
-                None => {
-                    "Top view of the flight deck (deck frame, origin at the target)".to_string()
-                }
-            },
-            font(17),
-        )
-        .x_label_area_size(44)
-        .y_label_area_size(60)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-        .map_err(&e)?;
+    let caption = match zoom_half_m {
+        Some(h) => format!("Zoom: ±{:.0} cm around the target", 100.0 * h),
+        None => "Top view of the flight deck (deck frame, origin at the target)".to_string(),
+    };
+    let body = area.titled(&caption, font(17)).map_err(&e)?;
+    let build = |xr: (f64, f64), yr: (f64, f64)| {
+        ChartBuilder::on(&body)
+            .margin(8)
+            .margin_right(20)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+    };
+    let plot_px = build(need.0, need.1).map_err(&e)?.plotting_area().dim_in_pixel();
+    let (xr, yr) = plots::equal_aspect(need.0, need.1, plot_px);
+    let mut chart = build(xr, yr).map_err(&e)?;
     chart
         .configure_mesh()
         .light_line_style(RGBColor(240, 240, 240))

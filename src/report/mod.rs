@@ -12,6 +12,7 @@
 pub mod figures;
 pub mod navigation;
 pub mod plots;
+pub mod text;
 
 use crate::metrics::{self, Summary};
 use crate::output::{self, OutputError};
