@@ -156,15 +156,6 @@ pub struct Step {
     pub summary: Option<Box<Summary>>,
 }
 
-/// SplitMix64's step: the next seed of a reset chain.
-fn next_seed(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 /// The landing environment (see the module's documentation).
 pub struct ShipLanding {
     base: Scenario,
@@ -227,7 +218,7 @@ impl ShipLanding {
                 self.chain = s;
                 s
             }
-            None => next_seed(&mut self.chain),
+            None => crate::rng::splitmix64(&mut self.chain),
         };
         self.episode_seed = seed;
         let mut s = if self.config.randomize {
@@ -365,17 +356,4 @@ fn observe(sim: &Sim) -> [f32; OBSERVATION_LEN] {
         *o = (v as f32).clamp(-h, h);
     }
     obs
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_seed_chain_is_splitmix64() {
-        // SplitMix64 from state 0: the published first outputs (Vigna's reference implementation)
-        let mut s = 0u64;
-        assert_eq!(next_seed(&mut s), 0xE220_A839_7B1D_CDAF);
-        assert_eq!(next_seed(&mut s), 0x6E78_9E6A_A1B9_65F4);
-    }
 }

@@ -306,3 +306,20 @@ fn the_report_draws_the_navigation_figure_only_for_a_landing_flown_with_estimate
     let ideal = report::fly_all(&preset("paper"), &[ControllerKind::SmcDob]).unwrap();
     assert!(navigation::navigation(&ideal).is_none());
 }
+
+#[test]
+fn the_observer_gain_trades_gust_following_against_passed_on_sensor_noise() {
+    use shipland::report::navigation::{OBSERVER_GAINS_PER_S, observer_tradeoff};
+    let pts = observer_tradeoff(&preset("paper-rtk")).expect("paper-rtk flies on estimates");
+    assert_eq!(pts.len(), OBSERVER_GAINS_PER_S.len());
+    // the observer is a first-order filter of bandwidth L on a noisy input: the noise it passes on to the command
+    // grows with L (its equivalent noise bandwidth is L/4 Hz), so the command's jitter rises at every step of L
+    for w in pts.windows(2) {
+        assert!(w[1].command_jitter_n > w[0].command_jitter_n, "{w:?}");
+    }
+    // and a faster observer follows the gusts more closely: from L = 5 to 20 the true tracking error falls (by
+    // about a fifth on this landing; the noise only starts to win beyond)
+    assert!(pts[2].rms_error_m < 0.9 * pts[0].rms_error_m, "{pts:?}");
+    // with ideal navigation there is no sensor noise to trade against
+    assert!(observer_tradeoff(&preset("paper")).is_none());
+}

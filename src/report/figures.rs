@@ -106,6 +106,11 @@ pub fn render_all_as(
         let file = format.file_name(super::navigation::NAVIGATION_FIGURE);
         let bytes = series(&file, &fig)?;
         out.push((file, bytes));
+        if let Some(points) = super::navigation::observer_tradeoff(scenario) {
+            let file = format.file_name(super::navigation::TRADEOFF_FIGURE);
+            let bytes = series(&file, &super::navigation::tradeoff_figure(scenario, &points))?;
+            out.push((file, bytes));
+        }
     }
     Ok(out)
 }

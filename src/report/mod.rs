@@ -665,6 +665,14 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
              ±3σ, and the NEES of position, velocity and attitude against the two-sided 95 % bounds of χ²(9)."
                 .to_string(),
         ));
+        if scenario.navigation.kind != crate::nav::NavigationKind::Ideal {
+            b.push(Block::Figure(
+                navigation::TRADEOFF_FIGURE.to_string(),
+                "The observer gain's trade-off on these sensors: smc-dob flown at L = 5, 10, 20, 40 and 80 1/s; the \
+                 true tracking error over the approach against the force command's jitter between logged samples."
+                    .to_string(),
+            ));
+        }
     }
     b
 }

@@ -8,10 +8,79 @@
 //!   Li and Kirubarajan 2001, §5.4).
 //!
 //! The figure is drawn for the main run (smc-dob where flown) over its approach (to first contact).
+//!
+//! [`observer_tradeoff`] flies the scenario with `smc-dob` at each observer gain of [`OBSERVER_GAINS_PER_S`]: a
+//! larger L follows the gusts more closely (the true tracking error falls) and passes more of the sensors' noise on
+//! to the command (the force command's step-to-step jitter rises), the trade-off an estimate-fed observer is tuned on.
 
 use super::ControllerRun;
 use super::plots::{BLACK, BLUE, GREY, Legend, Panel, RED, Series, TimeSeriesFigure};
 use crate::metrics::approach_samples;
+use crate::nav::NavigationKind;
+use crate::scenario::{ControllerKind, Scenario};
+
+/// The file name of the observer-gain trade-off figure.
+pub const TRADEOFF_FIGURE: &str = "observer_tradeoff.png";
+
+/// The observer gains L (1/s) of the trade-off.
+pub const OBSERVER_GAINS_PER_S: [f64; 5] = [5.0, 10.0, 20.0, 40.0, 80.0];
+
+/// One gain's landing: the true tracking error and the command's jitter over the approach.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TradeoffPoint {
+    /// L (1/s).
+    pub gain_per_s: f64,
+    /// RMS of the true ‖p − p_d‖ over the approach (m).
+    pub rms_error_m: f64,
+    /// RMS of the force command's change between logged samples, ‖ΔF_c‖ (N), over the approach.
+    pub command_jitter_n: f64,
+}
+
+/// Flies `scenario` with `smc-dob` at each of [`OBSERVER_GAINS_PER_S`]; `None` with ideal navigation (the
+/// trade-off is the sensors' noise against the gusts) or where a landing cannot be set up.
+pub fn observer_tradeoff(scenario: &Scenario) -> Option<Vec<TradeoffPoint>> {
+    if scenario.navigation.kind == NavigationKind::Ideal {
+        return None;
+    }
+    OBSERVER_GAINS_PER_S
+        .iter()
+        .map(|&l| {
+            let mut s = scenario.clone();
+            s.controller.observer_gain = l;
+            let run = crate::sim::run(&s, ControllerKind::SmcDob).ok()?;
+            let a = approach_samples(&run);
+            let n = a.len().max(1) as f64;
+            let rms_error_m = (a.iter().map(|x| x.error_m.length_squared()).sum::<f64>() / n).sqrt();
+            let jitter = a
+                .windows(2)
+                .map(|w| (w[1].force_cmd_n - w[0].force_cmd_n).length_squared())
+                .sum::<f64>();
+            Some(TradeoffPoint {
+                gain_per_s: l,
+                rms_error_m,
+                command_jitter_n: (jitter / (n - 1.0).max(1.0)).sqrt(),
+            })
+        })
+        .collect()
+}
+
+/// The trade-off as a figure: the tracking error and the command's jitter against L.
+pub fn tradeoff_figure(scenario: &Scenario, points: &[TradeoffPoint]) -> TimeSeriesFigure {
+    let xs = |f: fn(&TradeoffPoint) -> f64| points.iter().map(|p| (p.gain_per_s, f(p))).collect();
+    TimeSeriesFigure {
+        title: format!("{}: the observer gain's trade-off (smc-dob, noisy sensors)", scenario.name),
+        x_label: "observer gain L (1/s)".into(),
+        panels: vec![
+            Panel::new("RMS tracking error (m)", vec![Series::new("true ‖p − p_d‖, RMS", BLUE, xs(|p| p.rms_error_m))]),
+            Panel::new(
+                "command jitter (N)",
+                vec![Series::new("‖ΔF_c‖ between samples, RMS", RED, xs(|p| p.command_jitter_n))],
+            ),
+        ],
+        size_px: (1200, 800),
+        ..TimeSeriesFigure::default()
+    }
+}
 
 /// The file name of the navigation figure.
 pub const NAVIGATION_FIGURE: &str = "navigation.png";
