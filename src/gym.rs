@@ -177,7 +177,9 @@ impl ShipLanding {
         })?;
         let physics_hz = base.simulation.physics_rate_hz;
         let ratio = physics_hz / config.agent_rate_hz;
-        if !(config.agent_rate_hz > 0.0) || (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
+        // written so that a NaN rate fails
+        let rate_ok = config.agent_rate_hz > 0.0 && config.agent_rate_hz.is_finite();
+        if !rate_ok || (ratio - ratio.round()).abs() > 1e-9 || ratio.round() < 1.0 {
             return Err(EnvError::Config(format!(
                 "agent_rate_hz = {}: must divide simulation.physics_rate_hz = {physics_hz} Hz a whole number of \
                  times (such as 50, 100 or 250 Hz at 500 Hz)",

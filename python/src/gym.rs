@@ -150,7 +150,7 @@ impl PyVecEnv {
                     .collect::<Result<Vec<_>, _>>()
             })
             .map_err(env_err)?;
-        Ok(PyArray1::from_vec(py, obs.concat()).reshape([n, OBSERVATION_LEN])?)
+        PyArray1::from_vec(py, obs.concat()).reshape([n, OBSERVATION_LEN])
     }
 
     /// Steps every env with its row of `actions` (num_envs × 3, float32), in parallel without the GIL: returns
