@@ -99,15 +99,7 @@ pub fn campaign_merge(
     let names: Vec<String> = parts.iter().map(|p| p.campaign_origin.clone()).collect();
     py.detach(|| {
         let agg = campaign::merge_parts(&parts, &names, &out_dir)?;
-        let manifest = Manifest::new("python: shipland.campaign.run")
-            .scenario(&s)
-            .seed(seed)
-            .controller(kind.name());
-        provenance::write(&out_dir, Some(&realised(&s, kind)), &manifest)
-            .map_err(|e| BatchError::Invalid(e.to_string()))?;
-        let mut json = serde_json::to_string_pretty(&agg).expect("an aggregate always serialises");
-        json.push('\n');
-        Ok(json)
+        finish(&out_dir, &s, kind, seed, &agg)
     })
     .map_err(batch_err)
 }
@@ -151,13 +143,24 @@ pub fn campaign_local(
     let Some(agg) = result.aggregate else {
         return Err(PyKeyboardInterrupt::new_err("the campaign stopped early"));
     };
+    finish(&out_dir, &s, kind, seed, &agg).map_err(batch_err)
+}
+
+/// Writes a finished campaign's `scenario.toml` and `manifest.json` beside its result, as `shipland batch` does,
+/// and returns `aggregate.json`'s text.
+fn finish(
+    out_dir: &std::path::Path,
+    s: &Scenario,
+    kind: ControllerKind,
+    seed: u64,
+    agg: &shipland::batch::Aggregate,
+) -> Result<String, BatchError> {
     let manifest = Manifest::new("python: shipland.campaign.run")
-        .scenario(&s)
+        .scenario(s)
         .seed(seed)
         .controller(kind.name());
-    provenance::write(&out_dir, Some(&realised(&s, kind)), &manifest)
-        .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
-    let mut json = serde_json::to_string_pretty(&agg).expect("an aggregate always serialises");
+    provenance::write(out_dir, Some(&realised(s, kind)), &manifest)?;
+    let mut json = serde_json::to_string_pretty(agg).expect("an aggregate always serialises");
     json.push('\n');
     Ok(json)
 }
