@@ -245,6 +245,8 @@ impl<'v> PlotFrame<'v> {
             .include_x(0.0)
             .include_x(self.end)
             .link_axis(self.link, [true, false])
+            // the shared time axis, named under each plot
+            .custom_x_axes(vec![egui_plot::AxisHints::new_x().label("time (s)")])
             // tick labels down to 14 points apart: the plots are short, and egui_plot's steps are powers of ten
             .custom_y_axes(vec![
                 egui_plot::AxisHints::new_y()
