@@ -2,9 +2,9 @@
 //! analytic Dryden or von Kármán spectrum, the sea-state-5 wave spectrum with the deck's heave, pitch and roll, and
 //! the hangar airwake's profiles. Written by `shipland env-plots --out DIR` (PNG, text in the embedded DejaVu Sans).
 
-use crate::report::text::TextBackend;
 use crate::output::OutputError;
 use crate::psd::{mean_variance, welch};
+use crate::report::text::TextBackend;
 use crate::scenario::{Scenario, TurbulenceIntensity, WaveSpectrumKind};
 use crate::sea::WaveSpectrum;
 use crate::ship::ShipMotion;

@@ -173,7 +173,12 @@ impl ShipLanding {
     /// An environment over `base` (validated here); call [`ShipLanding::reset`] before stepping.
     pub fn new(base: &Scenario, config: EnvConfig) -> Result<ShipLanding, EnvError> {
         base.validate().map_err(|e| {
-            SimError::Invalid(e.iter().map(|x| x.to_string()).collect::<Vec<_>>().join("; "))
+            SimError::Invalid(
+                e.iter()
+                    .map(|x| x.to_string())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            )
         })?;
         let physics_hz = base.simulation.physics_rate_hz;
         let ratio = physics_hz / config.agent_rate_hz;
@@ -272,7 +277,8 @@ impl ShipLanding {
         let observation = observe(sim);
         let w = &self.config.reward;
         let err_m = (sim.uav().position_m - sim.reference().jet.p).length();
-        let mut reward = -self.agent_dt_s * (w.track_per_m_s * err_m + w.effort_per_s * a.length_squared());
+        let mut reward =
+            -self.agent_dt_s * (w.track_per_m_s * err_m + w.effort_per_s * a.length_squared());
         if !sim.finished() {
             return Ok(Step {
                 observation,

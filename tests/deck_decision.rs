@@ -41,7 +41,10 @@ fn the_touchdown_margin_grows_with_the_sigmas() {
         c.touchdown_sigmas = k;
         let mut d = Designator::new(&c, &ship, &reference, s.simulation.seed);
         let m = d.touchdown_margin(0.0, 1.6);
-        assert!(m.is_finite() && m > last, "k = {k}: margin {m} after {last}");
+        assert!(
+            m.is_finite() && m > last,
+            "k = {k}: margin {m} after {last}"
+        );
         last = m;
     }
 }

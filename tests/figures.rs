@@ -119,7 +119,11 @@ fn text_boxes_are_the_fonts_advance_width_and_line_height() {
         })
         .unwrap();
         assert_eq!(measured.0, width.ceil() as u32, "{text}");
-        assert_eq!(measured.1, (sf.ascent() - sf.descent()).ceil() as u32, "{text}");
+        assert_eq!(
+            measured.1,
+            (sf.ascent() - sf.descent()).ceil() as u32,
+            "{text}"
+        );
     }
 }
 
@@ -181,7 +185,12 @@ fn subscripts_are_smaller_and_lower_and_marks_sit_over_their_letter() {
     let (_, _, f_only) = draw("F");
     let f = ink_box(w, h, &f_only, 0..w);
     let all = ink_box(w, h, &hat, 0..w);
-    assert!(all.1 + 2 < f.1, "the mark's top {} is above the F's {}", all.1, f.1);
+    assert!(
+        all.1 + 2 < f.1,
+        "the mark's top {} is above the F's {}",
+        all.1,
+        f.1
+    );
     // no dark pixel in the row just above the F: the mark clears it
     let gap_row = f.1 - 1;
     let dark_in_gap = (0..w).any(|x| hat[((gap_row * w + x) * 3) as usize] < 128);
@@ -191,7 +200,8 @@ fn subscripts_are_smaller_and_lower_and_marks_sit_over_their_letter() {
 #[test]
 fn svg_labels_carry_their_scripts_as_tspans() {
     use shipland::report::text::{plain, svg_with_scripts};
-    let svg = r#"<svg><text x="1" y="2">‖F_{d} − F̂_{d}‖ (N)</text><text x="3">a_b.c_mps</text></svg>"#;
+    let svg =
+        r#"<svg><text x="1" y="2">‖F_{d} − F̂_{d}‖ (N)</text><text x="3">a_b.c_mps</text></svg>"#;
     let out = svg_with_scripts(svg);
     assert_eq!(
         out,
@@ -240,9 +250,13 @@ fn legend_boxes(w: u32, h: u32, rgb: &[u8]) -> Vec<(u32, u32, u32, u32)> {
 
 #[test]
 fn legends_are_placed_off_the_drawn_series() {
-    use shipland::report::plots::{BLUE, GREEN, Legend, Panel, Series, TimeSeriesFigure, time_series_png};
+    use shipland::report::plots::{
+        BLUE, GREEN, Legend, Panel, Series, TimeSeriesFigure, time_series_png,
+    };
     let line = |a: f64, b: f64| -> Vec<(f64, f64)> {
-        (0..=200).map(|i| (i as f64 * 0.05, a + (b - a) * i as f64 / 200.0)).collect()
+        (0..=200)
+            .map(|i| (i as f64 * 0.05, a + (b - a) * i as f64 / 200.0))
+            .collect()
     };
     let hump: Vec<(f64, f64)> = (0..=200)
         .map(|i| {
@@ -252,9 +266,23 @@ fn legends_are_placed_off_the_drawn_series() {
         .collect();
     let cases: Vec<(&str, Vec<Series>, Legend)> = vec![
         // data through the upper-right corner, where the legend asks to go
-        ("hump at the right", vec![Series::new("a long legend entry, first", GREEN, hump), Series::new("second", BLUE, line(0.0, 0.0))], Legend::UpperRight),
+        (
+            "hump at the right",
+            vec![
+                Series::new("a long legend entry, first", GREEN, hump),
+                Series::new("second", BLUE, line(0.0, 0.0)),
+            ],
+            Legend::UpperRight,
+        ),
         // the two diagonals: every corner is taken, so the legend needs room above the data
-        ("crossed diagonals", vec![Series::new("rising diagonal series", GREEN, line(-1.0, 1.0)), Series::new("falling diagonal", BLUE, line(1.0, -1.0))], Legend::LowerLeft),
+        (
+            "crossed diagonals",
+            vec![
+                Series::new("rising diagonal series", GREEN, line(-1.0, 1.0)),
+                Series::new("falling diagonal", BLUE, line(1.0, -1.0)),
+            ],
+            Legend::LowerLeft,
+        ),
     ];
     for (name, series, legend) in cases {
         let fig = TimeSeriesFigure {
@@ -286,11 +314,24 @@ fn legends_are_placed_off_the_drawn_series() {
                 }
             }
         }
-        assert_eq!(hits, 0, "{name}: {hits} series pixels under the legend at {:?}", boxes[0]);
+        assert_eq!(
+            hits, 0,
+            "{name}: {hits} series pixels under the legend at {:?}",
+            boxes[0]
+        );
         // and the series are drawn: both colours are in the picture
-        let green = rgb.chunks_exact(3).filter(|p| p[1] as i32 > p[0] as i32 + 60 && p[1] as i32 > p[2] as i32 + 40).count();
-        let blue = rgb.chunks_exact(3).filter(|p| p[2] as i32 > p[0] as i32 + 60 && p[2] as i32 > p[1] as i32 + 30).count();
-        assert!(green > 500 && blue > 500, "{name}: green {green}, blue {blue} px");
+        let green = rgb
+            .chunks_exact(3)
+            .filter(|p| p[1] as i32 > p[0] as i32 + 60 && p[1] as i32 > p[2] as i32 + 40)
+            .count();
+        let blue = rgb
+            .chunks_exact(3)
+            .filter(|p| p[2] as i32 > p[0] as i32 + 60 && p[2] as i32 > p[1] as i32 + 30)
+            .count();
+        assert!(
+            green > 500 && blue > 500,
+            "{name}: green {green}, blue {blue} px"
+        );
     }
 }
 
@@ -301,15 +342,33 @@ fn a_start_up_transient_does_not_set_the_panels_scale() {
     let pts: Vec<(f64, f64)> = (0..=1000)
         .map(|i| {
             let t = i as f64 * 0.01;
-            (t, if t < 0.4 { 100.0 } else { (t * 0.3).sin().abs() })
+            (
+                t,
+                if t < 0.4 {
+                    100.0
+                } else {
+                    (t * 0.3).sin().abs()
+                },
+            )
         })
         .collect();
-    let hi = pts.iter().filter(|p| p.0 >= 0.5).map(|p| p.1).fold(0.0, f64::max);
-    let lo = pts.iter().filter(|p| p.0 >= 0.5).map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let hi = pts
+        .iter()
+        .filter(|p| p.0 >= 0.5)
+        .map(|p| p.1)
+        .fold(0.0, f64::max);
+    let lo = pts
+        .iter()
+        .filter(|p| p.0 >= 0.5)
+        .map(|p| p.1)
+        .fold(f64::INFINITY, f64::min);
     let panel = Panel::new("e (N)", vec![Series::new("err", RED, pts)]);
     let (a, b) = panel.clone().fit_from(0.5).fitted_y_range((0.0, 10.0));
     let pad = 0.06 * (hi - lo);
-    assert!((a - (lo - pad)).abs() < 1e-12 && (b - (hi + pad)).abs() < 1e-12, "{a} {b}");
+    assert!(
+        (a - (lo - pad)).abs() < 1e-12 && (b - (hi + pad)).abs() < 1e-12,
+        "{a} {b}"
+    );
     // without it the transient sets the top
     assert!(panel.fitted_y_range((0.0, 10.0)).1 > 100.0);
 }
@@ -364,6 +423,9 @@ fn the_deck_views_have_equal_aspect() {
         assert!(((x0 + x1) - (need_x.0 + need_x.1)).abs() < 1e-12);
         assert!(((y0 + y1) - (need_y.0 + need_y.1)).abs() < 1e-12);
         // and one axis is exactly its need: nothing is wasted
-        assert!((x1 - x0 - (need_x.1 - need_x.0)).abs() < 1e-12 || (y1 - y0 - (need_y.1 - need_y.0)).abs() < 1e-12);
+        assert!(
+            (x1 - x0 - (need_x.1 - need_x.0)).abs() < 1e-12
+                || (y1 - y0 - (need_y.1 - need_y.0)).abs() < 1e-12
+        );
     }
 }

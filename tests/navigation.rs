@@ -301,7 +301,11 @@ fn the_report_draws_the_navigation_figure_only_for_a_landing_flown_with_estimate
     // transient (tens of centimetres): a start-up-scaled panel would span more than 0.2 m
     for p in &fig.panels[..3] {
         let (lo, hi) = p.y_range.expect("a fixed range");
-        assert!(lo == -hi && hi > 0.005 && hi < 0.2, "{}: ±{hi} m", p.y_label);
+        assert!(
+            lo == -hi && hi > 0.005 && hi < 0.2,
+            "{}: ±{hi} m",
+            p.y_label
+        );
     }
     let ideal = report::fly_all(&preset("paper"), &[ControllerKind::SmcDob]).unwrap();
     assert!(navigation::navigation(&ideal).is_none());

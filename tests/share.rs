@@ -519,14 +519,27 @@ fn every_trajectory_row_is_at_the_log_rate_and_the_last_is_the_runs_end() {
         .collect();
     // the paper preset logs at 100 Hz; t_s is written with 6 decimals, so a period is 0.01 s to 1e-6
     for (i, w) in t.windows(2).enumerate() {
-        assert!((w[1] - w[0] - 0.01).abs() < 2e-6, "row {}: t {} after {}", i + 2, w[1], w[0]);
+        assert!(
+            (w[1] - w[0] - 0.01).abs() < 2e-6,
+            "row {}: t {} after {}",
+            i + 2,
+            w[1],
+            w[0]
+        );
     }
     let s = json(&out.join("summary.json"));
     let end = s["sim_time_s"].as_f64().unwrap();
-    assert!((t.last().unwrap() - end).abs() < 1e-6, "last row {} vs end {end}", t.last().unwrap());
+    assert!(
+        (t.last().unwrap() - end).abs() < 1e-6,
+        "last row {} vs end {end}",
+        t.last().unwrap()
+    );
     // 3 s after contact, at most one log period more
     let contact = s["touchdown"]["time_s"].as_f64().unwrap();
-    assert!(end - contact >= 3.0 - 1e-9 && end - contact < 3.01 + 1e-9, "{contact} → {end}");
+    assert!(
+        end - contact >= 3.0 - 1e-9 && end - contact < 3.01 + 1e-9,
+        "{contact} → {end}"
+    );
 }
 
 /// Two processes cannot write one sweep folder at once: while another holds its lock (here this test, through the
@@ -536,8 +549,20 @@ fn every_trajectory_row_is_at_the_log_rate_and_the_last_is_the_runs_end() {
 fn a_sweep_folder_is_locked_while_it_is_written() {
     let d = scratch("share", "sweep-lock");
     let args = [
-        "sweep", "--preset", "paper", "--controller", "smc", "--grid", "controller.kd=2.0,4.0", "--runs", "1",
-        "--seed", "2", "--threads", "1", "--force",
+        "sweep",
+        "--preset",
+        "paper",
+        "--controller",
+        "smc",
+        "--grid",
+        "controller.kd=2.0,4.0",
+        "--runs",
+        "1",
+        "--seed",
+        "2",
+        "--threads",
+        "1",
+        "--force",
     ];
     let lock = shipland::batch::campaign::FolderLock::acquire(&d).unwrap();
     let o = sh(&args, &d);
@@ -547,10 +572,16 @@ fn a_sweep_folder_is_locked_while_it_is_written() {
         msg.contains("is writing to") && msg.contains(&format!("process {}", std::process::id())),
         "{msg}"
     );
-    assert!(!d.join("sweep.csv").exists(), "the refused sweep wrote its table");
+    assert!(
+        !d.join("sweep.csv").exists(),
+        "the refused sweep wrote its table"
+    );
     drop(lock);
     let o = sh(&args, &d);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(d.join("sweep.csv").exists());
-    assert!(!d.join(shipland::batch::campaign::LOCK).exists(), "the lock file stayed");
+    assert!(
+        !d.join(shipland::batch::campaign::LOCK).exists(),
+        "the lock file stayed"
+    );
 }

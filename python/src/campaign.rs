@@ -23,7 +23,11 @@ fn kind_of(name: &str) -> PyResult<ControllerKind> {
     ControllerKind::from_name(name).ok_or_else(|| {
         PyValueError::new_err(format!(
             "controller {name:?}: a campaign flies a built-in controller ({})",
-            ControllerKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>().join(", ")
+            ControllerKind::ALL
+                .iter()
+                .map(|k| k.name())
+                .collect::<Vec<_>>()
+                .join(", ")
         ))
     })
 }
@@ -37,7 +41,13 @@ fn seeded(text: &str, seed: u64) -> PyResult<(Scenario, String)> {
     Ok((s, text))
 }
 
-fn campaign_of(text: &str, controller: ControllerKind, runs: usize, seed: u64, shard: Option<[usize; 2]>) -> Campaign {
+fn campaign_of(
+    text: &str,
+    controller: ControllerKind,
+    runs: usize,
+    seed: u64,
+    shard: Option<[usize; 2]>,
+) -> Campaign {
     Campaign {
         runs,
         seed,
@@ -69,7 +79,8 @@ pub fn campaign_part(
     let kind = kind_of(controller)?;
     let (s, text) = seeded(scenario_toml, seed)?;
     let c = campaign_of(&text, kind, runs, seed, Some([k, m]));
-    py.detach(|| campaign::fly_part(&s, kind, &c)).map_err(batch_err)
+    py.detach(|| campaign::fly_part(&s, kind, &c))
+        .map_err(batch_err)
 }
 
 /// Merges the parts `[(k, m, runs_csv), ...]` into `out_dir` (runs.csv, aggregate.json, dispersion.png,

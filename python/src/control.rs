@@ -127,7 +127,10 @@ impl PyController {
             let d = d.cast::<PyDict>().map_err(|_| {
                 pyo3::exceptions::PyTypeError::new_err("telemetry() must return a dict of floats")
             })?;
-            d.keys().iter().map(|k| k.extract::<String>()).collect::<PyResult<Vec<_>>>()?
+            d.keys()
+                .iter()
+                .map(|k| k.extract::<String>())
+                .collect::<PyResult<Vec<_>>>()?
         } else {
             Vec::new()
         };
@@ -141,7 +144,12 @@ impl PyController {
         })
     }
 
-    fn call(&self, py: Python<'_>, input: &ControlInput, telemetry: &mut [f64]) -> PyResult<glam::DVec3> {
+    fn call(
+        &self,
+        py: Python<'_>,
+        input: &ControlInput,
+        telemetry: &mut [f64],
+    ) -> PyResult<glam::DVec3> {
         let obj = self.obj.bind(py);
         let inp = Bound::new(py, PyControlInput { input: *input })?;
         let force = force_of(&obj.call_method1("update", (inp,))?)?;
@@ -158,7 +166,9 @@ impl PyController {
                     self.channels.join(", ")
                 )));
             }
-            for (slot, (name, (k, v))) in telemetry.iter_mut().zip(self.channels.iter().zip(d.iter())) {
+            for (slot, (name, (k, v))) in
+                telemetry.iter_mut().zip(self.channels.iter().zip(d.iter()))
+            {
                 if k.extract::<String>()? != *name {
                     return Err(pyo3::exceptions::PyValueError::new_err(format!(
                         "telemetry() returned channel {} where it declared `{name}`: keep the keys and their order",

@@ -2,7 +2,9 @@
 //! vector of them stepped together in Rust on rayon's pool with the GIL released.
 
 use crate::scenario::{PyScenario, scenario_err};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
@@ -38,7 +40,9 @@ fn action_of(a: &[f32]) -> PyResult<[f32; ACTION_LEN]> {
 
 /// The summary of a finished episode as `summary.json`'s text.
 fn summary_text(s: &Step) -> Option<String> {
-    s.summary.as_ref().map(|s| shipland::output::summary_json(s))
+    s.summary
+        .as_ref()
+        .map(|s| shipland::output::summary_json(s))
 }
 
 /// One environment.
@@ -58,14 +62,21 @@ impl PyEnv {
         randomize: bool,
     ) -> PyResult<Self> {
         Ok(PyEnv {
-            env: ShipLanding::new(&scenario.scenario, config(agent_rate_hz, max_accel_mps2, randomize))
-                .map_err(env_err)?,
+            env: ShipLanding::new(
+                &scenario.scenario,
+                config(agent_rate_hz, max_accel_mps2, randomize),
+            )
+            .map_err(env_err)?,
         })
     }
 
     /// Starts an episode (`seed`, or the next of the chain); returns the first observation.
     #[pyo3(signature = (seed = None))]
-    fn reset<'py>(&mut self, py: Python<'py>, seed: Option<u64>) -> PyResult<Bound<'py, PyArray1<f32>>> {
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let obs = self.env.reset(seed).map_err(env_err)?;
         Ok(PyArray1::from_slice(py, &obs))
     }
@@ -118,7 +129,9 @@ impl PyVecEnv {
         randomize: bool,
     ) -> PyResult<Self> {
         if num_envs == 0 {
-            return Err(PyValueError::new_err("num_envs = 0: a vector env needs at least one env"));
+            return Err(PyValueError::new_err(
+                "num_envs = 0: a vector env needs at least one env",
+            ));
         }
         let c = config(agent_rate_hz, max_accel_mps2, randomize);
         let envs = (0..num_envs)
@@ -139,7 +152,10 @@ impl PyVecEnv {
         let n = self.envs.len();
         let seeds = seeds.unwrap_or_else(|| vec![None; n]);
         if seeds.len() != n {
-            return Err(PyValueError::new_err(format!("{} seeds for {n} envs", seeds.len())));
+            return Err(PyValueError::new_err(format!(
+                "{} seeds for {n} envs",
+                seeds.len()
+            )));
         }
         let envs = &mut self.envs;
         let obs: Vec<[f32; OBSERVATION_LEN]> = py

@@ -38,7 +38,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
             .map(|k| k.name())
             .collect::<Vec<_>>(),
     )?;
-    m.add("OBSERVATION_NAMES", shipland::gym::OBSERVATION_NAMES.to_vec())?;
+    m.add(
+        "OBSERVATION_NAMES",
+        shipland::gym::OBSERVATION_NAMES.to_vec(),
+    )?;
     m.add("OBSERVATION_HIGH", shipland::gym::OBSERVATION_HIGH.to_vec())?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<control::PyControlInput>()?;

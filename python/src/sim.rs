@@ -25,10 +25,7 @@ fn with_seed(scenario: &PyScenario, seed: Option<u64>) -> Scenario {
 }
 
 /// Sets up a landing: a built-in controller by name, or a Python object. The fault slot is `Some` for the latter.
-fn set_up(
-    s: &Scenario,
-    controller: Option<&Bound<'_, PyAny>>,
-) -> PyResult<(Sim, Option<Fault>)> {
+fn set_up(s: &Scenario, controller: Option<&Bound<'_, PyAny>>) -> PyResult<(Sim, Option<Fault>)> {
     let sim_err = |e: sim::SimError| match e {
         sim::SimError::Invalid(_) => scenario_err(e),
         _ => PyValueError::new_err(e.to_string()),
@@ -48,12 +45,17 @@ fn set_up(
     }
     let fault: Fault = Default::default();
     let c = PyController::new(controller.expect("an object"), fault.clone())?;
-    Ok((Sim::with_controller(s, Box::new(c)).map_err(sim_err)?, Some(fault)))
+    Ok((
+        Sim::with_controller(s, Box::new(c)).map_err(sim_err)?,
+        Some(fault),
+    ))
 }
 
 /// Takes a Python controller's exception, if it raised one.
 fn take_fault(fault: &Option<Fault>) -> Option<PyErr> {
-    fault.as_ref().and_then(|f| f.lock().ok().and_then(|mut e| e.take()))
+    fault
+        .as_ref()
+        .and_then(|f| f.lock().ok().and_then(|mut e| e.take()))
 }
 
 /// A finished run's summary text and trajectory columns.
@@ -119,9 +121,9 @@ pub struct PySim {
 
 impl PySim {
     fn sim(&self) -> PyResult<&Sim> {
-        self.sim
-            .as_ref()
-            .ok_or_else(|| PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim"))
+        self.sim.as_ref().ok_or_else(|| {
+            PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
+        })
     }
 }
 
@@ -146,10 +148,9 @@ impl PySim {
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<bool> {
         let fault = self.fault.clone();
-        let sim = self
-            .sim
-            .as_mut()
-            .ok_or_else(|| PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim"))?;
+        let sim = self.sim.as_mut().ok_or_else(|| {
+            PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
+        })?;
         advance(py, sim, &fault, Some(n))?;
         Ok(sim.finished())
     }
@@ -199,10 +200,9 @@ impl PySim {
     /// Runs to the end (if not there yet) and returns `(summary_json, [(column, array), ...])`; the Sim is spent.
     fn result<'py>(&mut self, py: Python<'py>) -> PyResult<Finished<'py>> {
         let fault = self.fault.clone();
-        let mut sim = self
-            .sim
-            .take()
-            .ok_or_else(|| PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim"))?;
+        let mut sim = self.sim.take().ok_or_else(|| {
+            PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
+        })?;
         advance(py, &mut sim, &fault, None)?;
         finish(py, sim)
     }

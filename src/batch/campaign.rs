@@ -643,7 +643,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Aggregate, BatchError> {
 /// (run id in the part's range, its seed, a known outcome); a problem names the part and line.
 pub fn merge_parts(parts: &[Part], names: &[String], out: &Path) -> Result<Aggregate, BatchError> {
     let Some(first) = parts.first() else {
-        return Err(BatchError::Invalid("a merge needs at least one part".into()));
+        return Err(BatchError::Invalid(
+            "a merge needs at least one part".into(),
+        ));
     };
     let mut rows: BTreeMap<usize, RunRow> = BTreeMap::new();
     let scenario = Scenario::from_toml_str(

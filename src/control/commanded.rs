@@ -83,8 +83,14 @@ mod tests {
         };
         c.trim(DVec3::new(-30.0, 0.0, 0.0));
         // the trim cancels weight and drag exactly: F_c = −F_g − F_d
-        assert_eq!(c.update(&input, &mut []).force_cmd_n, DVec3::new(30.0, 0.0, 392.0));
+        assert_eq!(
+            c.update(&input, &mut []).force_cmd_n,
+            DVec3::new(30.0, 0.0, 392.0)
+        );
         handle.set(DVec3::new(1.0, 2.0, 3.0));
-        assert_eq!(c.update(&input, &mut []).force_cmd_n, DVec3::new(1.0, 2.0, 3.0));
+        assert_eq!(
+            c.update(&input, &mut []).force_cmd_n,
+            DVec3::new(1.0, 2.0, 3.0)
+        );
     }
 }

@@ -342,10 +342,16 @@ mod tests {
                 worst_late_m = worst_late_m.max((est.target.p.z - amp * (w * t).sin()).abs());
             }
         }
-        assert!(e.resets > 0, "the harsh deck should have been lost at least once");
+        assert!(
+            e.resets > 0,
+            "the harsh deck should have been lost at least once"
+        );
         // after a reset the estimate starts at the broadcast (3 cm): a lost deck would be off by the heave itself
         // (2 m) or more. Between resets the lag stays within about the distance the deck moves in the reset time.
-        assert!(worst_late_m < 2.5 * amp, "the estimate ran {worst_late_m} m off the deck");
+        assert!(
+            worst_late_m < 2.5 * amp,
+            "the estimate ran {worst_late_m} m off the deck"
+        );
     }
 
     #[test]
@@ -357,7 +363,10 @@ mod tests {
             e.fuse_broadcast(&message(t, 0.7, 0.6), DVec3::ZERO);
             if t > 5.0 {
                 let est = e.at(t).expect("after the first message");
-                assert!((est.target.p.z - 0.7 * (0.6 * t).sin()).abs() < 0.05, "t = {t}");
+                assert!(
+                    (est.target.p.z - 0.7 * (0.6 * t).sin()).abs() < 0.05,
+                    "t = {t}"
+                );
             }
         }
         assert_eq!((e.resets, e.rejected), (0, 0));

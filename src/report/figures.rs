@@ -108,7 +108,10 @@ pub fn render_all_as(
         out.push((file, bytes));
         if let Some(points) = super::navigation::observer_tradeoff(scenario) {
             let file = format.file_name(super::navigation::TRADEOFF_FIGURE);
-            let bytes = series(&file, &super::navigation::tradeoff_figure(scenario, &points))?;
+            let bytes = series(
+                &file,
+                &super::navigation::tradeoff_figure(scenario, &points),
+            )?;
             out.push((file, bytes));
         }
     }
@@ -436,16 +439,18 @@ pub fn disturbance_estimate(runs: &[ControllerRun]) -> TimeSeriesFigure {
         panels.push(Panel::new(format!("F_{{d,{axis}}} (N)"), series));
     }
     if obs.is_some() {
-        panels.push(Panel::new(
-            "‖F_{d} − F̂_{d}‖ (N)",
-            vec![Series::new(
-                "estimation error",
-                RED,
-                indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
-            )],
-        )
-        // the observer's start-up transient (before it converges, where the UUB check starts) is clipped, not the scale
-        .fit_from(super::OBSERVER_CONVERGENCE_S));
+        panels.push(
+            Panel::new(
+                "‖F_{d} − F̂_{d}‖ (N)",
+                vec![Series::new(
+                    "estimation error",
+                    RED,
+                    indexed_points(samples, |j, s| (s.disturbance_n - dhat.at(j)).length()),
+                )],
+            )
+            // the observer's start-up transient (before it converges, where the UUB check starts) is clipped, not the scale
+            .fit_from(super::OBSERVER_CONVERGENCE_S),
+        );
     }
     let title = match obs {
         Some(o) => format!(
@@ -1201,7 +1206,10 @@ fn deck_top_view<DB: DrawingBackend>(
             .y_label_area_size(60)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
     };
-    let plot_px = build(need.0, need.1).map_err(&e)?.plotting_area().dim_in_pixel();
+    let plot_px = build(need.0, need.1)
+        .map_err(&e)?
+        .plotting_area()
+        .dim_in_pixel();
     let (xr, yr) = plots::equal_aspect(need.0, need.1, plot_px);
     let mut chart = build(xr, yr).map_err(&e)?;
     chart

@@ -50,7 +50,8 @@ pub fn observer_tradeoff(scenario: &Scenario) -> Option<Vec<TradeoffPoint>> {
             let run = crate::sim::run(&s, ControllerKind::SmcDob).ok()?;
             let a = approach_samples(&run);
             let n = a.len().max(1) as f64;
-            let rms_error_m = (a.iter().map(|x| x.error_m.length_squared()).sum::<f64>() / n).sqrt();
+            let rms_error_m =
+                (a.iter().map(|x| x.error_m.length_squared()).sum::<f64>() / n).sqrt();
             let jitter = a
                 .windows(2)
                 .map(|w| (w[1].force_cmd_n - w[0].force_cmd_n).length_squared())
@@ -68,13 +69,27 @@ pub fn observer_tradeoff(scenario: &Scenario) -> Option<Vec<TradeoffPoint>> {
 pub fn tradeoff_figure(scenario: &Scenario, points: &[TradeoffPoint]) -> TimeSeriesFigure {
     let xs = |f: fn(&TradeoffPoint) -> f64| points.iter().map(|p| (p.gain_per_s, f(p))).collect();
     TimeSeriesFigure {
-        title: format!("{}: the observer gain's trade-off (smc-dob, noisy sensors)", scenario.name),
+        title: format!(
+            "{}: the observer gain's trade-off (smc-dob, noisy sensors)",
+            scenario.name
+        ),
         x_label: "observer gain L (1/s)".into(),
         panels: vec![
-            Panel::new("RMS tracking error (m)", vec![Series::new("true ‖p − p_d‖, RMS", BLUE, xs(|p| p.rms_error_m))]),
+            Panel::new(
+                "RMS tracking error (m)",
+                vec![Series::new(
+                    "true ‖p − p_d‖, RMS",
+                    BLUE,
+                    xs(|p| p.rms_error_m),
+                )],
+            ),
             Panel::new(
                 "command jitter (N)",
-                vec![Series::new("‖ΔF_c‖ between samples, RMS", RED, xs(|p| p.command_jitter_n))],
+                vec![Series::new(
+                    "‖ΔF_c‖ between samples, RMS",
+                    RED,
+                    xs(|p| p.command_jitter_n),
+                )],
             ),
         ],
         size_px: (1200, 800),
@@ -97,7 +112,12 @@ pub fn navigation(runs: &[ControllerRun]) -> Option<TimeSeriesFigure> {
     let run = &main.run;
     let nav = &run.navigation_telemetry;
     let est = ["est_pos_x_m", "est_pos_y_m", "est_pos_z_m"].map(|n| nav.index(n));
-    let sigma = ["est_pos_3sigma_x_m", "est_pos_3sigma_y_m", "est_pos_3sigma_z_m"].map(|n| nav.index(n));
+    let sigma = [
+        "est_pos_3sigma_x_m",
+        "est_pos_3sigma_y_m",
+        "est_pos_3sigma_z_m",
+    ]
+    .map(|n| nav.index(n));
     let nees = nav.index("nav_nees")?;
     let samples = approach_samples(run);
     if samples.is_empty() {
@@ -111,7 +131,11 @@ pub fn navigation(runs: &[ControllerRun]) -> Option<TimeSeriesFigure> {
             .enumerate()
             .map(|(i, smp)| (smp.t_s, nav.value(i, e) - smp.position_m[k]))
             .collect();
-        let up: Vec<(f64, f64)> = samples.iter().enumerate().map(|(i, smp)| (smp.t_s, nav.value(i, s))).collect();
+        let up: Vec<(f64, f64)> = samples
+            .iter()
+            .enumerate()
+            .map(|(i, smp)| (smp.t_s, nav.value(i, s)))
+            .collect();
         let down: Vec<(f64, f64)> = up.iter().map(|&(t, v)| (t, -v)).collect();
         // the scale follows the filter's 3σ after its first second (the start-up transient would set it otherwise)
         let settled = up.iter().filter(|(t, _)| *t >= 1.0).map(|(_, v)| *v);
@@ -128,7 +152,11 @@ pub fn navigation(runs: &[ControllerRun]) -> Option<TimeSeriesFigure> {
         p.y_range = Some((-limit, limit));
         panels.push(p);
     }
-    let eps: Vec<(f64, f64)> = samples.iter().enumerate().map(|(i, s)| (s.t_s, nav.value(i, nees))).collect();
+    let eps: Vec<(f64, f64)> = samples
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.t_s, nav.value(i, nees)))
+        .collect();
     let t0 = samples[0].t_s;
     let t1 = samples[samples.len() - 1].t_s;
     let (lo, hi) = NEES_BOUNDS_9;
@@ -136,8 +164,12 @@ pub fn navigation(runs: &[ControllerRun]) -> Option<TimeSeriesFigure> {
         "NEES (9 states)",
         vec![
             Series::new("NEES", BLACK, eps).width(1),
-            Series::new("χ²(9) 95 % bounds", RED, vec![(t0, lo), (t1, lo)]).dashed().width(1),
-            Series::new("", RED, vec![(t0, hi), (t1, hi)]).dashed().width(1),
+            Series::new("χ²(9) 95 % bounds", RED, vec![(t0, lo), (t1, lo)])
+                .dashed()
+                .width(1),
+            Series::new("", RED, vec![(t0, hi), (t1, hi)])
+                .dashed()
+                .width(1),
         ],
     );
     p.y_range = Some((0.0, 3.0 * hi));

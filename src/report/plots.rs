@@ -341,7 +341,8 @@ pub fn render_png(
     let (w, h) = size_px;
     let mut rgb = vec![255u8; w as usize * h as usize * 3];
     {
-        let root = TextBackend::new(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
+        let root =
+            TextBackend::new(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
         root.fill(&WHITE).map_err(draw_err(what))?;
         draw(&root)?;
         root.present().map_err(draw_err(what))?;
@@ -425,21 +426,39 @@ pub fn draw_panel<DB: DrawingBackend>(
         let chart = build(y1).map_err(&e)?;
         let (w, h) = legend_size(&legend);
         let plot = chart.plotting_area().get_pixel_range();
-        let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| chart.backend_coord(&p));
-        placement = free_corner(panel.legend, (plot.0.start, plot.1.start, plot.0.end, plot.1.end), (w, h), &obstacles);
+        let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| {
+            chart.backend_coord(&p)
+        });
+        placement = free_corner(
+            panel.legend,
+            (plot.0.start, plot.1.start, plot.0.end, plot.1.end),
+            (w, h),
+            &obstacles,
+        );
         if placement.is_none() && panel.y_range.is_none() {
             let plot_h = (plot.1.end - plot.1.start) as f64;
             let band = (h + 2 * LEGEND_INSET_PX) as f64;
             if plot_h > band + 20.0 {
                 y1 = y0 + (y1 - y0) * plot_h / (plot_h - band);
                 let chart = build(y1).map_err(&e)?;
-                let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| chart.backend_coord(&p));
-                placement = free_corner(panel.legend, (plot.0.start, plot.1.start, plot.0.end, plot.1.end), (w, h), &obstacles);
+                let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| {
+                    chart.backend_coord(&p)
+                });
+                placement = free_corner(
+                    panel.legend,
+                    (plot.0.start, plot.1.start, plot.0.end, plot.1.end),
+                    (w, h),
+                    &obstacles,
+                );
             }
         }
         // nothing free even so: the panel's own corner
         if placement.is_none() {
-            placement = Some(corner(panel.legend, (plot.0.start, plot.1.start, plot.0.end, plot.1.end), (w, h)));
+            placement = Some(corner(
+                panel.legend,
+                (plot.0.start, plot.1.start, plot.0.end, plot.1.end),
+                (w, h),
+            ));
         }
     }
     let mut chart = build(y1).map_err(&e)?;
@@ -512,7 +531,11 @@ pub fn draw_panel<DB: DrawingBackend>(
 
     for s in &panel.series {
         // plotters does not clip lines to the plot: what lies outside the range runs along its edge
-        let clipped: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| (x, y.clamp(y0, y1))).collect();
+        let clipped: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .map(|&(x, y)| (x, y.clamp(y0, y1)))
+            .collect();
         let pts = decimate(&clipped, |p| chart.backend_coord(&p));
         let style = s.color.stroke_width(s.width_px);
         match s.line {
@@ -552,7 +575,11 @@ fn legend_row_px() -> i32 {
 fn legend_size(entries: &[(&str, RGBColor, u32, LineKind)]) -> (i32, i32) {
     let text_w = entries
         .iter()
-        .map(|(l, ..)| super::text::layout(l, LEGEND_FONT_PX as f32).width_px.ceil() as i32)
+        .map(|(l, ..)| {
+            super::text::layout(l, LEGEND_FONT_PX as f32)
+                .width_px
+                .ceil() as i32
+        })
         .max()
         .unwrap_or(0);
     (
@@ -609,11 +636,20 @@ fn panel_obstacles(
         let l = super::text::layout(text, size);
         let w = l.width_px.ceil() as i32;
         let h = l.height_px().ceil() as i32;
-        if right { (px - w, py, px, py + h) } else { (px, py, px + w, py + h) }
+        if right {
+            (px - w, py, px, py + h)
+        } else {
+            (px, py, px + w, py + h)
+        }
     };
     for w in windows {
         if w.end_s > x_range.0 && w.start_s < x_range.1 {
-            out.push(Obstacle::Rect(label_box(w.start_s.max(x_range.0), &w.label, 16.0, false)));
+            out.push(Obstacle::Rect(label_box(
+                w.start_s.max(x_range.0),
+                &w.label,
+                16.0,
+                false,
+            )));
         }
     }
     for m in markers {
@@ -626,7 +662,12 @@ fn panel_obstacles(
 
 /// Whether a segment (thickened by `hw`) meets the rectangle `r`.
 fn segment_meets(a: (i32, i32), b: (i32, i32), hw: i32, r: PxRect) -> bool {
-    let (x0, y0, x1, y1) = ((r.0 - hw) as f64, (r.1 - hw) as f64, (r.2 + hw) as f64, (r.3 + hw) as f64);
+    let (x0, y0, x1, y1) = (
+        (r.0 - hw) as f64,
+        (r.1 - hw) as f64,
+        (r.2 + hw) as f64,
+        (r.3 + hw) as f64,
+    );
     // Liang–Barsky clipping of the segment to the grown rectangle
     let (ax, ay) = (a.0 as f64, a.1 as f64);
     let (dx, dy) = ((b.0 - a.0) as f64, (b.1 - a.1) as f64);
@@ -689,11 +730,22 @@ fn draw_legend<DB: DrawingBackend>(
     let e = draw_err(what);
     // `rect` is in the backend's pixels, the area's coordinates are from its corner
     let base = area.get_base_pixel();
-    let rect = (rect.0 - base.0, rect.1 - base.1, rect.2 - base.0, rect.3 - base.1);
-    area.draw(&Rectangle::new([(rect.0, rect.1), (rect.2, rect.3)], WHITE.mix(0.9).filled()))
-        .map_err(&e)?;
-    area.draw(&Rectangle::new([(rect.0, rect.1), (rect.2, rect.3)], BLACK.mix(0.4)))
-        .map_err(&e)?;
+    let rect = (
+        rect.0 - base.0,
+        rect.1 - base.1,
+        rect.2 - base.0,
+        rect.3 - base.1,
+    );
+    area.draw(&Rectangle::new(
+        [(rect.0, rect.1), (rect.2, rect.3)],
+        WHITE.mix(0.9).filled(),
+    ))
+    .map_err(&e)?;
+    area.draw(&Rectangle::new(
+        [(rect.0, rect.1), (rect.2, rect.3)],
+        BLACK.mix(0.4),
+    ))
+    .map_err(&e)?;
     let row = legend_row_px();
     for (k, &(label, color, width, line)) in entries.iter().enumerate() {
         let y = rect.1 + LEGEND_MARGIN_PX / 2 + row * k as i32 + row / 2;
@@ -702,7 +754,9 @@ fn draw_legend<DB: DrawingBackend>(
         let swatch = vec![(x, y), (x + LEGEND_SWATCH_PX, y)];
         match line {
             LineKind::Solid => area.draw(&PathElement::new(swatch, st)),
-            LineKind::Dashed => area.draw(&plotters::element::DashedPathElement::new(swatch, 7, 4, st)),
+            LineKind::Dashed => {
+                area.draw(&plotters::element::DashedPathElement::new(swatch, 7, 4, st))
+            }
         }
         .map_err(&e)?;
         area.draw(&Text::new(

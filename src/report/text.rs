@@ -353,10 +353,7 @@ impl<B: DrawingBackend> DrawingBackend for TextBackend<B> {
         style: &TStyle,
     ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
         let line = layout(text, style.size() as f32);
-        Ok((
-            line.width_px.ceil() as u32,
-            line.height_px().ceil() as u32,
-        ))
+        Ok((line.width_px.ceil() as u32, line.height_px().ceil() as u32))
     }
 
     fn draw_text<TStyle: BackendTextStyle>(
