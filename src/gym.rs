@@ -172,14 +172,7 @@ pub struct ShipLanding {
 impl ShipLanding {
     /// An environment over `base` (validated here); call [`ShipLanding::reset`] before stepping.
     pub fn new(base: &Scenario, config: EnvConfig) -> Result<ShipLanding, EnvError> {
-        base.validate().map_err(|e| {
-            SimError::Invalid(
-                e.iter()
-                    .map(|x| x.to_string())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            )
-        })?;
+        crate::sim::validate(base)?;
         let physics_hz = base.simulation.physics_rate_hz;
         let ratio = physics_hz / config.agent_rate_hz;
         // written so that a NaN rate fails
@@ -234,10 +227,7 @@ impl ShipLanding {
             self.base.clone()
         };
         s.simulation.seed = seed;
-        let mass_kg = s
-            .controller
-            .nominal_mass_kg
-            .unwrap_or(crate::vehicle::UavParams::from_config(&s.uav).mass_kg);
+        let mass_kg = crate::sim::controller_mass_kg(&s);
         let gravity_force_n = DVec3::new(0.0, 0.0, -mass_kg * s.simulation.gravity_mps2);
         let (controller, handle) = Commanded::new("agent", gravity_force_n);
         self.sim = None;

@@ -80,6 +80,13 @@ pub struct PyController {
     fault: Fault,
 }
 
+/// What `telemetry()` returned, as the dict it must be.
+fn as_dict<'a, 'py>(d: &'a Bound<'py, PyAny>) -> PyResult<&'a Bound<'py, PyDict>> {
+    d.cast::<PyDict>().map_err(|_| {
+        pyo3::exceptions::PyTypeError::new_err("telemetry() must return a dict of floats")
+    })
+}
+
 /// A force from what `update` returned: a numpy array or any sequence of three numbers.
 fn force_of(v: &Bound<'_, PyAny>) -> PyResult<glam::DVec3> {
     let xs: Vec<f64> = if let Ok(a) = v.extract::<PyReadonlyArray1<'_, f64>>() {
@@ -124,9 +131,7 @@ impl PyController {
         let has_telemetry = obj.hasattr("telemetry")?;
         let channels = if has_telemetry {
             let d = obj.call_method0("telemetry")?;
-            let d = d.cast::<PyDict>().map_err(|_| {
-                pyo3::exceptions::PyTypeError::new_err("telemetry() must return a dict of floats")
-            })?;
+            let d = as_dict(&d)?;
             d.keys()
                 .iter()
                 .map(|k| k.extract::<String>())
@@ -155,9 +160,7 @@ impl PyController {
         let force = force_of(&obj.call_method1("update", (inp,))?)?;
         if self.has_telemetry {
             let d = obj.call_method0("telemetry")?;
-            let d = d.cast::<PyDict>().map_err(|_| {
-                pyo3::exceptions::PyTypeError::new_err("telemetry() must return a dict of floats")
-            })?;
+            let d = as_dict(&d)?;
             if d.len() != self.channels.len() {
                 return Err(pyo3::exceptions::PyValueError::new_err(format!(
                     "telemetry() returned {} channels; it declared {} ({}) at the start and must keep them",

@@ -119,11 +119,14 @@ pub struct PySim {
     fault: Option<Fault>,
 }
 
+/// The error of a Sim whose `result()` has been taken.
+fn spent() -> PyErr {
+    PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
+}
+
 impl PySim {
     fn sim(&self) -> PyResult<&Sim> {
-        self.sim.as_ref().ok_or_else(|| {
-            PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
-        })
+        self.sim.as_ref().ok_or_else(spent)
     }
 }
 
@@ -148,9 +151,7 @@ impl PySim {
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<bool> {
         let fault = self.fault.clone();
-        let sim = self.sim.as_mut().ok_or_else(|| {
-            PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
-        })?;
+        let sim = self.sim.as_mut().ok_or_else(spent)?;
         advance(py, sim, &fault, Some(n))?;
         Ok(sim.finished())
     }
@@ -200,9 +201,7 @@ impl PySim {
     /// Runs to the end (if not there yet) and returns `(summary_json, [(column, array), ...])`; the Sim is spent.
     fn result<'py>(&mut self, py: Python<'py>) -> PyResult<Finished<'py>> {
         let fault = self.fault.clone();
-        let mut sim = self.sim.take().ok_or_else(|| {
-            PyRuntimeError::new_err("this Sim's result() has been taken: make a new Sim")
-        })?;
+        let mut sim = self.sim.take().ok_or_else(spent)?;
         advance(py, &mut sim, &fault, None)?;
         finish(py, sim)
     }

@@ -238,14 +238,10 @@ impl Sim {
     /// scenario's `controller` section, its nominal mass, gravity and control period).
     pub fn new(scenario: &Scenario, kind: ControllerKind) -> Result<Sim, SimError> {
         validate(scenario)?;
-        let controller_mass_kg = scenario
-            .controller
-            .nominal_mass_kg
-            .unwrap_or(UavParams::from_config(&scenario.uav).mass_kg);
         let controller = control::build(
             kind,
             &scenario.controller,
-            controller_mass_kg,
+            controller_mass_kg(scenario),
             scenario.simulation.gravity_mps2,
             scenario.control_period_s(),
         );
@@ -923,8 +919,16 @@ pub fn run_with(scenario: &Scenario, controller: Box<dyn Controller>) -> Result<
     Ok(Sim::with_controller(scenario, controller)?.run())
 }
 
+/// The mass a controller is built for: `controller.nominal_mass_kg`, else the vehicle's.
+pub(crate) fn controller_mass_kg(scenario: &Scenario) -> f64 {
+    scenario
+        .controller
+        .nominal_mass_kg
+        .unwrap_or(UavParams::from_config(&scenario.uav).mass_kg)
+}
+
 /// The scenario's validation, as a [`SimError`].
-fn validate(scenario: &Scenario) -> Result<(), SimError> {
+pub(crate) fn validate(scenario: &Scenario) -> Result<(), SimError> {
     scenario.validate().map_err(|e| {
         SimError::Invalid(
             e.iter()
