@@ -366,6 +366,7 @@ pub fn write_evaluation(dir: &Path, e: &Evaluation) -> Result<Vec<PathBuf>, Deck
                 t_s: 5.0,
             },
         ],
+        event_labels_on_top_only: false,
         size_px: (1400, 900),
     };
     let err_png = dir.join(FILES[1]);

@@ -127,6 +127,7 @@ pub fn deck(scenario: &Scenario, runs: &[ControllerRun]) -> Option<TimeSeriesFig
         panels,
         windows,
         markers,
+        event_labels_on_top_only: true,
         size_px: (1600, 1100),
         ..TimeSeriesFigure::default()
     })

@@ -285,6 +285,9 @@ pub struct TimeSeriesFigure {
     pub windows: Vec<Window>,
     /// Vertical markers, on every panel.
     pub markers: Vec<Marker>,
+    /// Whether the windows' and markers' labels are drawn on the top panel only (their lines and shading are on
+    /// every panel): for a stack whose panels share many events, where repeating them would only add clutter.
+    pub event_labels_on_top_only: bool,
     /// Size of the PNG in pixels.
     pub size_px: (u32, u32),
 }
@@ -298,6 +301,7 @@ impl Default for TimeSeriesFigure {
             panels: Vec::new(),
             windows: Vec::new(),
             markers: Vec::new(),
+            event_labels_on_top_only: false,
             size_px: (1600, 900),
         }
     }
@@ -406,6 +410,21 @@ pub fn draw_panel<DB: DrawingBackend>(
     markers: &[Marker],
     x_label: Option<&str>,
 ) -> Result<(), PlotError> {
+    draw_panel_labelled(what, area, panel, x_range, windows, markers, x_label, true)
+}
+
+/// [`draw_panel`], with the windows' and markers' labels drawn only where `labels` is true.
+#[allow(clippy::too_many_arguments)]
+pub fn draw_panel_labelled<DB: DrawingBackend>(
+    what: &str,
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    x_range: (f64, f64),
+    windows: &[Window],
+    markers: &[Marker],
+    x_label: Option<&str>,
+    labels: bool,
+) -> Result<(), PlotError> {
     let e = draw_err(what);
     let (y0, y1) = panel.fitted_y_range(x_range);
     let build = |y1: f64| {
@@ -426,7 +445,7 @@ pub fn draw_panel<DB: DrawingBackend>(
         let chart = build(y1).map_err(&e)?;
         let (w, h) = legend_size(&legend);
         let plot = chart.plotting_area().get_pixel_range();
-        let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| {
+        let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, labels, |p| {
             chart.backend_coord(&p)
         });
         placement = free_corner(
@@ -441,9 +460,10 @@ pub fn draw_panel<DB: DrawingBackend>(
             if plot_h > band + 20.0 {
                 y1 = y0 + (y1 - y0) * plot_h / (plot_h - band);
                 let chart = build(y1).map_err(&e)?;
-                let obstacles = panel_obstacles(panel, (x_range, y1), windows, markers, |p| {
-                    chart.backend_coord(&p)
-                });
+                let obstacles =
+                    panel_obstacles(panel, (x_range, y1), windows, markers, labels, |p| {
+                        chart.backend_coord(&p)
+                    });
                 placement = free_corner(
                     panel.legend,
                     (plot.0.start, plot.1.start, plot.0.end, plot.1.end),
@@ -494,16 +514,6 @@ pub fn draw_panel<DB: DrawingBackend>(
                 WINDOW_FILL.mix(0.55).filled(),
             )))
             .map_err(&e)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                w.label.clone(),
-                (a, y1),
-                font(16).pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Left,
-                    plotters::style::text_anchor::VPos::Top,
-                )),
-            )))
-            .map_err(&e)?;
     }
     for m in markers {
         if m.t_s < x_range.0 || m.t_s > x_range.1 {
@@ -517,16 +527,31 @@ pub fn draw_panel<DB: DrawingBackend>(
                 BLACK.mix(0.6).stroke_width(1),
             ))
             .map_err(&e)?;
-        chart
-            .draw_series(std::iter::once(Text::new(
-                m.label.clone(),
-                (m.t_s, y1),
-                font(15).pos(plotters::style::text_anchor::Pos::new(
-                    plotters::style::text_anchor::HPos::Right,
-                    plotters::style::text_anchor::VPos::Top,
-                )),
-            )))
-            .map_err(&e)?;
+    }
+    if labels {
+        let placed = event_labels(windows, markers, x_range, |t| {
+            chart.backend_coord(&(t, y1)).0
+        });
+        for l in placed {
+            let h = if l.right_anchored {
+                plotters::style::text_anchor::HPos::Right
+            } else {
+                plotters::style::text_anchor::HPos::Left
+            };
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((l.t_s, y1))
+                        + Text::new(
+                            l.text.to_string(),
+                            (0, l.row as i32 * event_label_row_px()),
+                            font(l.size_px).pos(plotters::style::text_anchor::Pos::new(
+                                h,
+                                plotters::style::text_anchor::VPos::Top,
+                            )),
+                        ),
+                ))
+                .map_err(&e)?;
+        }
     }
 
     for s in &panel.series {
@@ -617,6 +642,7 @@ fn panel_obstacles(
     (x_range, y_top): ((f64, f64), f64),
     windows: &[Window],
     markers: &[Marker],
+    labels: bool,
     to_px: impl Fn((f64, f64)) -> (i32, i32),
 ) -> Vec<Obstacle> {
     let mut out = Vec::new();
@@ -631,31 +657,98 @@ fn panel_obstacles(
             out.push(Obstacle::Segment(q, q, hw));
         }
     }
-    let label_box = |x: f64, text: &str, size: f32, right: bool| {
-        let (px, py) = to_px((x, y_top));
-        let l = super::text::layout(text, size);
-        let w = l.width_px.ceil() as i32;
-        let h = l.height_px().ceil() as i32;
-        if right {
-            (px - w, py, px, py + h)
-        } else {
-            (px, py, px + w, py + h)
+    if labels {
+        let top = to_px((x_range.0, y_top)).1;
+        for l in event_labels(windows, markers, x_range, |t| to_px((t, y_top)).0) {
+            let y = top + l.row as i32 * event_label_row_px();
+            out.push(Obstacle::Rect((l.x0_px, y, l.x1_px, y + l.height_px)));
         }
+    }
+    out
+}
+
+/// One window's or marker's label, placed: a window's starts at the window's start (or the plot's left edge), a
+/// marker's ends at its line; `row` counts down from the plot's top.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventLabel<'a> {
+    /// The text.
+    pub text: &'a str,
+    /// Its font size.
+    pub size_px: u32,
+    /// The anchor's time.
+    pub t_s: f64,
+    /// Whether the text ends at the anchor (a marker's) rather than starting there (a window's).
+    pub right_anchored: bool,
+    /// The text's left and right pixel columns.
+    pub x0_px: i32,
+    /// See `x0_px`.
+    pub x1_px: i32,
+    /// The text's height.
+    pub height_px: i32,
+    /// The row, 0 at the plot's top.
+    pub row: usize,
+}
+
+/// The pixel gap kept between two labels on one row.
+pub const EVENT_LABEL_GAP_PX: i32 = 6;
+
+/// The height of a row of event labels.
+pub fn event_label_row_px() -> i32 {
+    (super::text::layout("Ag", 16.0).height_px() * 1.1).ceil() as i32
+}
+
+/// The labels of the windows and markers shown in `x_range`, each on the first row (from the top) where it keeps
+/// [`EVENT_LABEL_GAP_PX`] from every label already there, taken from left to right: close events (a go, its window
+/// and a wave-off a second later) stack instead of printing over each other. `x_px` maps a time to its pixel
+/// column. Labels that overlap nothing stay on row 0, where they always were.
+pub fn event_labels<'a>(
+    windows: &'a [Window],
+    markers: &'a [Marker],
+    x_range: (f64, f64),
+    x_px: impl Fn(f64) -> i32,
+) -> Vec<EventLabel<'a>> {
+    let mut out: Vec<EventLabel<'a>> = Vec::new();
+    let mut add = |text: &'a str, size_px: u32, t_s: f64, right_anchored: bool| {
+        let l = super::text::layout(text, size_px as f32);
+        let (w, h) = (l.width_px.ceil() as i32, l.height_px().ceil() as i32);
+        let px = x_px(t_s);
+        let (x0_px, x1_px) = if right_anchored { (px - w, px) } else { (px, px + w) };
+        out.push(EventLabel {
+            text,
+            size_px,
+            t_s,
+            right_anchored,
+            x0_px,
+            x1_px,
+            height_px: h,
+            row: 0,
+        });
     };
     for w in windows {
         if w.end_s > x_range.0 && w.start_s < x_range.1 {
-            out.push(Obstacle::Rect(label_box(
-                w.start_s.max(x_range.0),
-                &w.label,
-                16.0,
-                false,
-            )));
+            add(&w.label, 16, w.start_s.max(x_range.0), false);
         }
     }
     for m in markers {
         if m.t_s >= x_range.0 && m.t_s <= x_range.1 {
-            out.push(Obstacle::Rect(label_box(m.t_s, &m.label, 15.0, true)));
+            add(&m.label, 15, m.t_s, true);
         }
+    }
+    let mut order: Vec<usize> = (0..out.len()).collect();
+    order.sort_by_key(|&i| (out[i].x0_px, i));
+    let mut row_ends: Vec<i32> = Vec::new();
+    for i in order {
+        let l = &mut out[i];
+        let row = row_ends
+            .iter()
+            .position(|&end| end + EVENT_LABEL_GAP_PX <= l.x0_px)
+            .unwrap_or(row_ends.len());
+        if row == row_ends.len() {
+            row_ends.push(l.x1_px);
+        } else {
+            row_ends[row] = l.x1_px;
+        }
+        l.row = row;
     }
     out
 }
@@ -858,7 +951,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
     let rows = body.split_evenly((fig.panels.len(), 1));
     for (i, (panel, row)) in fig.panels.iter().zip(&rows).enumerate() {
         let last = i + 1 == fig.panels.len();
-        draw_panel(
+        draw_panel_labelled(
             what,
             row,
             panel,
@@ -866,6 +959,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
             &fig.windows,
             &fig.markers,
             last.then_some(fig.x_label.as_str()),
+            i == 0 || !fig.event_labels_on_top_only,
         )?;
     }
     Ok(())
@@ -892,6 +986,50 @@ pub fn points<T>(items: &[T], t: impl Fn(&T) -> f64, f: impl Fn(&T) -> f64) -> V
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A go, its window and a wave-off a few pixels later (the `sea-state-6` decision) would print over each other
+    /// on one line: they take three rows (the wave-off's label, ending 17 px right of the go, starts left of the
+    /// go's, so it takes the top row), no two labels of a row closer than the gap, while a far event stays on row 0
+    /// where it was drawn before the layout.
+    #[test]
+    fn close_event_labels_stack_and_far_ones_stay_on_the_top_row() {
+        let windows = vec![Window::new("window 1", 50.0, 56.0)];
+        let markers = vec![
+            Marker {
+                label: "go".into(),
+                t_s: 50.0,
+            },
+            Marker {
+                label: "wave-off".into(),
+                t_s: 53.4,
+            },
+            Marker {
+                label: "touchdown".into(),
+                t_s: 250.0,
+            },
+        ];
+        // 5 px per second, as in the deck figure
+        let labels = event_labels(&windows, &markers, (40.0, 280.0), |t| (5.0 * t).round() as i32);
+        let row = |text: &str| labels.iter().find(|l| l.text == text).unwrap().row;
+        assert_eq!(row("touchdown"), 0);
+        assert_eq!(row("wave-off"), 0);
+        let mut close = [row("wave-off"), row("go"), row("window 1")];
+        close.sort();
+        assert_eq!(close, [0, 1, 2]);
+        for a in &labels {
+            // each box is the text's own width, anchored where its event is
+            let width = crate::report::text::layout(a.text, a.size_px as f32).width_px.ceil() as i32;
+            assert_eq!(a.x1_px - a.x0_px, width, "{a:?}");
+            for b in &labels {
+                if a.text != b.text && a.row == b.row {
+                    assert!(
+                        a.x1_px + EVENT_LABEL_GAP_PX <= b.x0_px || b.x1_px + EVENT_LABEL_GAP_PX <= a.x0_px,
+                        "{a:?} and {b:?} share a row"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn tick_labels_have_enough_decimals_and_no_negative_zero() {
