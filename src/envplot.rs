@@ -169,20 +169,27 @@ pub fn turbulence_figure(
             .flat_map(|s| s.iter())
             .fold(0.0f64, |a, b| a.max(b.abs()))
             * 1.1;
-        let mut c = ChartBuilder::on(&top)
-            .caption(
-                format!(
-                    "{name} turbulence, moderate (W20 = 30 kt), V = {v} m/s, h = {TURB_HEIGHT_M} m: σ = {:.2} / {:.2} / {:.2} m/s, L = {:.0} / {:.0} / {:.0} m",
-                    sc.sigma_mps[0], sc.sigma_mps[1], sc.sigma_mps[2], sc.length_m[0], sc.length_m[1], sc.length_m[2]
-                ),
-                ("sans-serif", 22),
-            )
-            .margin(12)
-            .margin_right(32)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..60.0, -ymax..ymax)
-            .map_err(&e)?;
+        let build = |y_top: f64| {
+            ChartBuilder::on(&top)
+                .caption(
+                    format!(
+                        "{name} turbulence, moderate (W20 = 30 kt), V = {v} m/s, h = {TURB_HEIGHT_M} m: σ = {:.2} / {:.2} / {:.2} m/s, L = {:.0} / {:.0} / {:.0} m",
+                        sc.sigma_mps[0], sc.sigma_mps[1], sc.sigma_mps[2], sc.length_m[0], sc.length_m[1], sc.length_m[2]
+                    ),
+                    ("sans-serif", 22),
+                )
+                .margin(12)
+                .margin_right(32)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d(0.0..60.0, -ymax..y_top)
+        };
+        // the legend gets a band of its own above the traces: plotters' legend box is its 3 rows (1.25 lines of
+        // 16 px), a 10 px margin round them, 5 px from the plot's top
+        let plot_h = build(ymax).map_err(&e)?.plotting_area().dim_in_pixel().1 as f64;
+        let band_px = 3.0 * 16.0 * 1.25 + 2.0 * 10.0 + 12.0;
+        let y_top = -ymax + 2.0 * ymax * plot_h / (plot_h - band_px).max(1.0);
+        let mut c = build(y_top).map_err(&e)?;
         c.configure_mesh()
             .x_desc("time (s)")
             .y_desc("gust (m/s)")

@@ -398,10 +398,33 @@ fn the_deck_views_have_equal_aspect() {
         }
         ((x1 - x0 + 1) as f64, (y1 - y0 + 1) as f64)
     };
-    // The flight deck's fill, inside its 2 px border: length along x, beam across. Equal aspect makes the pixel
-    // spans' ratio the deck's; each span is off by at most a pixel at either end (the border's rounding).
+    // The top view's legend lies off the deck: in the band the view keeps below it. The deck's fill is found in the
+    // lower-right quarter (the zoom's fill is a lighter mix), and the legend box there must not meet it or its 2 px
+    // border (3 px of slack for the border's rounding).
+    let (mut fx0, mut fy0, mut fx1, mut fy1) = (u32::MAX, u32::MAX, 0, 0);
+    for y in h / 2..h {
+        for x in w / 2..w {
+            let i = ((y * w + x) * 3) as usize;
+            if (rgb[i], rgb[i + 1], rgb[i + 2]) == (205, 212, 222) {
+                (fx0, fy0, fx1, fy1) = (fx0.min(x), fy0.min(y), fx1.max(x), fy1.max(y));
+            }
+        }
+    }
+    let boxes: Vec<_> = legend_boxes(w, h, &rgb)
+        .into_iter()
+        .filter(|b| b.0 >= w / 2 && b.1 >= h / 2 && b.0 < fx1)
+        .collect();
+    assert_eq!(boxes.len(), 1, "top view legends {boxes:?}");
+    let b = boxes[0];
+    let meets = b.0 <= fx1 + 3 && b.2 + 3 >= fx0 && b.1 <= fy1 + 3 && b.3 + 3 >= fy0;
+    assert!(!meets, "legend {b:?} on the deck ({fx0}, {fy0})–({fx1}, {fy1})");
+    // The flight deck's fill, inside its 2 px border: length along x, beam across. The border, centred on the
+    // deck's edge, hides a pixel of the fill at each end of each span, so the deck spans the fill's pixels plus 2.
+    // Equal aspect makes those spans' ratio the deck's; each is off by at most a pixel at either end (rounding), 3 px
+    // in all on the length (at this view's 15 px/m a 1 % error in the aspect is 3.6 px).
     let c = &scenario.ship;
     let (dw, dh) = bbox((205, 212, 222), 0);
+    let (dw, dh) = (dw + 2.0, dh + 2.0);
     let want = dh * c.deck_length_m / c.beam_m;
     assert!(
         (dw - want).abs() <= 3.0,

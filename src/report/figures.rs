@@ -1215,17 +1215,39 @@ fn deck_top_view<DB: DrawingBackend>(
         .map_err(&e)?
         .plotting_area()
         .dim_in_pixel();
-    let (xr, yr) = plots::equal_aspect(need.0, need.1, plot_px);
+    let (mut xr, mut yr) = plots::equal_aspect(need.0, need.1, plot_px);
+    if zoom_half_m.is_none() {
+        // the legend goes in a band below the deck, off the deck and its tracks: plotters' legend box is its rows
+        // (1.25 lines of 14 px each) and a 10 px margin round them, 5 px from the plot's corner
+        let entries = 1 + runs.iter().filter(|r| r.summary.touchdown.is_some()).count();
+        let band_px = entries as f64 * 14.0 * 1.25 + 2.0 * 10.0 + 12.0;
+        let mut need = need;
+        for _ in 0..3 {
+            let m_per_px = (yr.1 - yr.0) / plot_px.1.max(1) as f64;
+            need.1.0 = need.1.0.min(y0 - band_px * m_per_px);
+            (xr, yr) = plots::equal_aspect(need.0, need.1, plot_px);
+        }
+    }
     let mut chart = build(xr, yr).map_err(&e)?;
+    // tick labels with the decimals the spacing needs, never "-0.0"
+    let x_ticks = if zoom_half_m.is_some() { 5 } else { 10 };
+    let (dx, dy) = (
+        plots::tick_decimals(xr.1 - xr.0, x_ticks),
+        plots::tick_decimals(yr.1 - yr.0, 10),
+    );
+    let fx = move |v: &f64| plots::tick_label(*v, dx);
+    let fy = move |v: &f64| plots::tick_label(*v, dy);
     chart
         .configure_mesh()
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
         .light_line_style(RGBColor(240, 240, 240))
         .bold_line_style(RGBColor(220, 220, 220))
         .x_desc("along the deck, forward (m)")
         .y_desc("across, port (m)")
         .label_style(font(14))
         .axis_desc_style(font(15))
-        .x_labels(if zoom_half_m.is_some() { 5 } else { 10 })
+        .x_labels(x_ticks)
         .draw()
         .map_err(&e)?;
     let inside = |p: (f64, f64)| p.0 >= xr.0 && p.0 <= xr.1 && p.1 >= yr.0 && p.1 <= yr.1;
