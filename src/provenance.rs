@@ -9,7 +9,12 @@ use std::path::Path;
 
 /// The version of the output files' layout (`summary.json`, `manifest.json`, the CSV columns): raised when a field
 /// is renamed or removed or its meaning changes, not when one is added.
-pub const SCHEMA_VERSION: u32 = 1;
+///
+/// - 1: the first.
+/// - 2: `runs.csv`'s one `gust_max_error_m` became one `gustN_max_error_m` column per gust, and
+///   `trajectory.csv` keeps every row on the log grid (the run's last instant, off the
+///   grid, is no longer a row).
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// This program's version (Cargo's package version).
 pub const SHIPLAND_VERSION: &str = env!("CARGO_PKG_VERSION");
