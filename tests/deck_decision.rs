@@ -10,10 +10,10 @@ use shipland::scenario::Scenario;
 /// Run 17 of the `sea-state-6` campaign with seed 8 (`shipland batch --preset sea-state-6 --runs 100 --seed 8`):
 /// with the Energy Index checks alone (`touchdown_sigmas = 0` leaves only `|ẑ̇| ≤ ż_max` at the final check) its
 /// first descent, 5.6 s into the hold, touches down at 57.5 s with the spot sinking at 1.60 m/s (limit 1.5); with the
-/// touchdown check at its default k = 2 that descent and four more are waved off at the commit point and the run lands
-/// at 171.2 s with the spot at 0.09 m/s. Both halves are asserted, so the test fails if the check stops acting as well
-/// as if the campaign's draws change under it. (Run 22, pinned before the predictor listened to the real ship
-/// broadcast, now lands without a wave-off.)
+/// touchdown check at the preset's k = 2.5 that descent is waved off at the commit point (margin 1.30) and the run
+/// lands at 65.9 s, on the next window, with the spot at 0.66 m/s. Both halves are asserted, so the test fails if the
+/// check stops acting as well as if the campaign's draws change under it. (Run 22, pinned before the predictor
+/// listened to the real ship broadcast, now lands without a wave-off.)
 #[test]
 fn the_touchdown_check_waves_off_a_descent_onto_a_fast_deck() {
     let base = Scenario::preset("sea-state-6").unwrap();
