@@ -1087,6 +1087,7 @@ fn touchdown<DB: DrawingBackend>(
         &[],
         &markers,
         Some("time (s)"),
+        true,
     )?;
     let main = last(main_run(runs));
     let heave = Panel::new(
@@ -1119,6 +1120,7 @@ fn touchdown<DB: DrawingBackend>(
         &[],
         &markers,
         Some("time (s)"),
+        true,
     )?;
     let mut sink: Vec<Series> = runs
         .iter()
@@ -1162,6 +1164,7 @@ fn touchdown<DB: DrawingBackend>(
         &[],
         &markers,
         Some("time (s)"),
+        true,
     )?;
     let w = cells[3].dim_in_pixel().0;
     let (deck, zoom) = cells[3].split_horizontally(w * 64 / 100);

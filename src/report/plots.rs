@@ -400,22 +400,10 @@ pub fn encode_png(what: &str, w: u32, h: u32, rgb: &[u8]) -> Result<Vec<u8>, Plo
 }
 
 /// Draws one time-series panel into `area`: shaded windows, markers, the series, a legend. The x axis is captioned
-/// only when `x_label` is given (the bottom panel of a stack).
-pub fn draw_panel<DB: DrawingBackend>(
-    what: &str,
-    area: &DrawingArea<DB, Shift>,
-    panel: &Panel,
-    x_range: (f64, f64),
-    windows: &[Window],
-    markers: &[Marker],
-    x_label: Option<&str>,
-) -> Result<(), PlotError> {
-    draw_panel_labelled(what, area, panel, x_range, windows, markers, x_label, true)
-}
-
-/// [`draw_panel`], with the windows' and markers' labels drawn only where `labels` is true.
+/// only when `x_label` is given (the bottom panel of a stack); the windows' and markers' labels only where `labels`
+/// is true (their shading and lines always).
 #[allow(clippy::too_many_arguments)]
-pub fn draw_panel_labelled<DB: DrawingBackend>(
+pub fn draw_panel<DB: DrawingBackend>(
     what: &str,
     area: &DrawingArea<DB, Shift>,
     panel: &Panel,
@@ -951,7 +939,7 @@ pub fn draw_time_series<DB: DrawingBackend>(
     let rows = body.split_evenly((fig.panels.len(), 1));
     for (i, (panel, row)) in fig.panels.iter().zip(&rows).enumerate() {
         let last = i + 1 == fig.panels.len();
-        draw_panel_labelled(
+        draw_panel(
             what,
             row,
             panel,
