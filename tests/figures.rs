@@ -451,4 +451,5 @@ fn the_deck_views_have_equal_aspect() {
                 || (y1 - y0 - (need_y.1 - need_y.0)).abs() < 1e-12
         );
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }

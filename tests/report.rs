@@ -279,6 +279,8 @@ fn paper_report_writes_real_figures_and_the_runs_numbers() {
         .map(|s| s.to_string())
         .collect();
     assert_eq!(names, want);
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&dir2);
 }
 
 #[test]
@@ -332,6 +334,8 @@ fn report_cli_validates_controllers_and_flies_only_those_chosen() {
         let (w, h, _) = decode(&out.join(f));
         assert_eq!((w, h), FIGURE_SIZE_PX, "{f}");
     }
+    let _ = std::fs::remove_dir_all(&bad);
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// A multirotor's report adds `vehicle.png` (attitude desired and flown, tilt, rotor speeds against their limits, gear

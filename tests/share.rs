@@ -540,6 +540,7 @@ fn every_trajectory_row_is_at_the_log_rate_and_the_last_is_the_runs_end() {
         end - contact >= 3.0 - 1e-9 && end - contact < 3.01 + 1e-9,
         "{contact} → {end}"
     );
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// Two processes cannot write one sweep folder at once: while another holds its lock (here this test, through the
@@ -584,4 +585,5 @@ fn a_sweep_folder_is_locked_while_it_is_written() {
         !d.join(shipland::batch::campaign::LOCK).exists(),
         "the lock file stayed"
     );
+    let _ = std::fs::remove_dir_all(&d);
 }
