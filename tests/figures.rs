@@ -417,7 +417,10 @@ fn the_deck_views_have_equal_aspect() {
     assert_eq!(boxes.len(), 1, "top view legends {boxes:?}");
     let b = boxes[0];
     let meets = b.0 <= fx1 + 3 && b.2 + 3 >= fx0 && b.1 <= fy1 + 3 && b.3 + 3 >= fy0;
-    assert!(!meets, "legend {b:?} on the deck ({fx0}, {fy0})–({fx1}, {fy1})");
+    assert!(
+        !meets,
+        "legend {b:?} on the deck ({fx0}, {fy0})–({fx1}, {fy1})"
+    );
     // The flight deck's fill, inside its 2 px border: length along x, beam across. The border, centred on the
     // deck's edge, hides a pixel of the fill at each end of each span, so the deck spans the fill's pixels plus 2.
     // Equal aspect makes those spans' ratio the deck's; each is off by at most a pixel at either end (rounding), 3 px

@@ -117,10 +117,11 @@ fn panel<DB: DrawingBackend>(
         // the legend goes in a band above the deck, off it: plotters' legend box is its rows (1.25 lines of 18 px),
         // a 10 px margin round them, 5 px from the plot's corner; the deck, the target and the landed runs and
         // the two ellipses make at most 8 rows
-        let rows = 2 + ["landed", "hard_landing", "missed_deck", "crashed"]
-            .iter()
-            .filter(|o| pts.iter().any(|p| p.2 == **o))
-            .count()
+        let rows = 2
+            + ["landed", "hard_landing", "missed_deck", "crashed"]
+                .iter()
+                .filter(|o| pts.iter().any(|p| p.2 == **o))
+                .count()
             + 2;
         let band_px = rows as f64 * 18.0 * 1.25 + 2.0 * 10.0 + 12.0;
         let mut top = y1;

@@ -1222,7 +1222,10 @@ fn deck_top_view<DB: DrawingBackend>(
     if zoom_half_m.is_none() {
         // the legend goes in a band below the deck, off the deck and its tracks: plotters' legend box is its rows
         // (1.25 lines of 14 px each) and a 10 px margin round them, 5 px from the plot's corner
-        let entries = 1 + runs.iter().filter(|r| r.summary.touchdown.is_some()).count();
+        let entries = 1 + runs
+            .iter()
+            .filter(|r| r.summary.touchdown.is_some())
+            .count();
         let band_px = entries as f64 * 14.0 * 1.25 + 2.0 * 10.0 + 12.0;
         let mut need = need;
         for _ in 0..3 {

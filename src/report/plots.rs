@@ -700,7 +700,11 @@ pub fn event_labels<'a>(
         let l = super::text::layout(text, size_px as f32);
         let (w, h) = (l.width_px.ceil() as i32, l.height_px().ceil() as i32);
         let px = x_px(t_s);
-        let (x0_px, x1_px) = if right_anchored { (px - w, px) } else { (px, px + w) };
+        let (x0_px, x1_px) = if right_anchored {
+            (px - w, px)
+        } else {
+            (px, px + w)
+        };
         out.push(EventLabel {
             text,
             size_px,
@@ -997,7 +1001,9 @@ mod tests {
             },
         ];
         // 5 px per second, as in the deck figure
-        let labels = event_labels(&windows, &markers, (40.0, 280.0), |t| (5.0 * t).round() as i32);
+        let labels = event_labels(&windows, &markers, (40.0, 280.0), |t| {
+            (5.0 * t).round() as i32
+        });
         let row = |text: &str| labels.iter().find(|l| l.text == text).unwrap().row;
         assert_eq!(row("touchdown"), 0);
         assert_eq!(row("wave-off"), 0);
@@ -1006,12 +1012,15 @@ mod tests {
         assert_eq!(close, [0, 1, 2]);
         for a in &labels {
             // each box is the text's own width, anchored where its event is
-            let width = crate::report::text::layout(a.text, a.size_px as f32).width_px.ceil() as i32;
+            let width = crate::report::text::layout(a.text, a.size_px as f32)
+                .width_px
+                .ceil() as i32;
             assert_eq!(a.x1_px - a.x0_px, width, "{a:?}");
             for b in &labels {
                 if a.text != b.text && a.row == b.row {
                     assert!(
-                        a.x1_px + EVENT_LABEL_GAP_PX <= b.x0_px || b.x1_px + EVENT_LABEL_GAP_PX <= a.x0_px,
+                        a.x1_px + EVENT_LABEL_GAP_PX <= b.x0_px
+                            || b.x1_px + EVENT_LABEL_GAP_PX <= a.x0_px,
                         "{a:?} and {b:?} share a row"
                     );
                 }
