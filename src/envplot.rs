@@ -184,11 +184,10 @@ pub fn turbulence_figure(
                 .y_label_area_size(60)
                 .build_cartesian_2d(0.0..60.0, -ymax..y_top)
         };
-        // the legend gets a band of its own above the traces: plotters' legend box is its 3 rows (1.25 lines of
-        // 16 px), a 10 px margin round them, 5 px from the plot's top
+        // the legend (3 rows of 16 px text) gets a band of its own above the traces
         let plot_h = build(ymax).map_err(&e)?.plotting_area().dim_in_pixel().1 as f64;
-        let band_px = 3.0 * 16.0 * 1.25 + 2.0 * 10.0 + 12.0;
-        let y_top = -ymax + 2.0 * ymax * plot_h / (plot_h - band_px).max(1.0);
+        let band_px = crate::report::plots::plotters_legend_band_px(3, 16.0);
+        let y_top = crate::report::plots::top_with_band(-ymax, ymax, plot_h, band_px);
         let mut c = build(y_top).map_err(&e)?;
         c.configure_mesh()
             .x_desc("time (s)")

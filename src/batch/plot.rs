@@ -112,25 +112,28 @@ fn panel<DB: DrawingBackend>(
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
     };
     let plot_px = build((x0, x1), (y0, y1))?.plotting_area().dim_in_pixel();
-    let (mut xr, mut yr) = crate::report::plots::equal_aspect((x0, x1), (y0, y1), plot_px);
-    if let Some([.., port]) = deck_m.map(|v| v.map(|x| x * scale)) {
-        // the legend goes in a band above the deck, off it: plotters' legend box is its rows (1.25 lines of 18 px),
-        // a 10 px margin round them, 5 px from the plot's corner; the deck, the target and the landed runs and
-        // the two ellipses make at most 8 rows
-        let rows = 2
-            + ["landed", "hard_landing", "missed_deck", "crashed"]
-                .iter()
-                .filter(|o| pts.iter().any(|p| p.2 == **o))
-                .count()
-            + 2;
-        let band_px = rows as f64 * 18.0 * 1.25 + 2.0 * 10.0 + 12.0;
-        let mut top = y1;
-        for _ in 0..3 {
-            let per_px = (yr.1 - yr.0) / plot_px.1.max(1) as f64;
-            top = top.max(port + band_px * per_px);
-            (xr, yr) = crate::report::plots::equal_aspect((x0, x1), (y0, top), plot_px);
+    let (xr, yr) = match deck_m.map(|v| v.map(|x| x * scale)) {
+        // the legend (18 px text) goes in a band above the deck, off it: the deck, the target, the outcomes drawn
+        // and the two ellipses make at most 8 rows
+        Some([.., port]) => {
+            let rows = 2
+                + ["landed", "hard_landing", "missed_deck", "crashed"]
+                    .iter()
+                    .filter(|o| pts.iter().any(|p| p.2 == **o))
+                    .count()
+                + 2;
+            let band_px = crate::report::plots::plotters_legend_band_px(rows, 18.0);
+            crate::report::plots::equal_aspect_with_band(
+                (x0, x1),
+                (y0, y1),
+                plot_px,
+                port,
+                band_px,
+                true,
+            )
         }
-    }
+        None => crate::report::plots::equal_aspect((x0, x1), (y0, y1), plot_px),
+    };
     let mut chart = build(xr, yr)?;
     chart
         .configure_mesh()

@@ -1218,22 +1218,18 @@ fn deck_top_view<DB: DrawingBackend>(
         .map_err(&e)?
         .plotting_area()
         .dim_in_pixel();
-    let (mut xr, mut yr) = plots::equal_aspect(need.0, need.1, plot_px);
-    if zoom_half_m.is_none() {
-        // the legend goes in a band below the deck, off the deck and its tracks: plotters' legend box is its rows
-        // (1.25 lines of 14 px each) and a 10 px margin round them, 5 px from the plot's corner
+    let (xr, yr) = if zoom_half_m.is_none() {
+        // the legend (a row per touchdown and the target, 14 px text) goes in a band below the deck, off the deck
+        // and its tracks
         let entries = 1 + runs
             .iter()
             .filter(|r| r.summary.touchdown.is_some())
             .count();
-        let band_px = entries as f64 * 14.0 * 1.25 + 2.0 * 10.0 + 12.0;
-        let mut need = need;
-        for _ in 0..3 {
-            let m_per_px = (yr.1 - yr.0) / plot_px.1.max(1) as f64;
-            need.1.0 = need.1.0.min(y0 - band_px * m_per_px);
-            (xr, yr) = plots::equal_aspect(need.0, need.1, plot_px);
-        }
-    }
+        let band_px = plots::plotters_legend_band_px(entries, 14.0);
+        plots::equal_aspect_with_band(need.0, need.1, plot_px, y0, band_px, false)
+    } else {
+        plots::equal_aspect(need.0, need.1, plot_px)
+    };
     let mut chart = build(xr, yr).map_err(&e)?;
     // tick labels with the decimals the spacing needs, never "-0.0"
     let x_ticks = if zoom_half_m.is_some() { 5 } else { 10 };
