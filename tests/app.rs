@@ -111,6 +111,13 @@ fn an_invalid_edit_shows_the_cli_message_and_keeps_the_shown_run() {
         "the message shown beside Gust 1's fields"
     );
     assert_eq!(state.errors_at("wind.gusts[1]").count(), 0);
+    // the field's own path holds it (the panel frames that field and writes the rule beside it); a path that is
+    // only a prefix of the key's name does not
+    let errors = state.draft_errors.clone();
+    let at = |p: &str| shipland::app::state::errors_under(&errors, p).count();
+    assert_eq!(at("wind.gusts[0].rise_s"), 1);
+    assert_eq!(at("wind.gusts[0].rise"), 0);
+    assert_eq!(at("wind.gusts[0].hold_s"), 0);
     match state.rerun_blocking() {
         Err(RerunError::Invalid(errors)) => assert_eq!(errors.len(), 1),
         other => panic!("an invalid edit re-ran: {other:?}"),
@@ -139,6 +146,103 @@ fn an_invalid_edit_shows_the_cli_message_and_keeps_the_shown_run() {
     assert!(state.draft_errors.is_empty());
     state.rerun_blocking().unwrap();
     assert!(state.shown_id() > id);
+}
+
+#[test]
+fn an_edit_keeps_the_run_it_replaced_for_the_before_overlay_and_the_compared_readouts_line_up() {
+    let mut state = shown_state(ControllerKind::SmcDob);
+    assert!(state.before.is_none(), "no edit yet, nothing to overlay");
+    let first = state.shown.as_ref().unwrap().summary.clone();
+
+    let p = state.draft.wind.gusts[0].peak_mps;
+    state.draft.wind.gusts[0].peak_mps = p.map(|v| 2.0 * v);
+    state.draft_changed();
+    state.rerun_blocking().unwrap();
+    let before = state.before.as_ref().expect("the replaced run is kept");
+    assert_eq!(
+        before.summary, first,
+        "the overlay is the run before the edit"
+    );
+    assert_eq!(before.scenario.wind.gusts[0].peak_mps, p);
+
+    // another comparison controller re-flies the same scenario: the run before the edit stays what it was
+    state.compare_kind = Some(ControllerKind::Smc);
+    state.rerun_blocking().unwrap();
+    assert_eq!(state.before.as_ref().unwrap().summary, first);
+
+    // the compared run's readouts have the shown run's labels in the same order (the panel sets them side by side),
+    // and their figures are the summary's
+    let shown = state.shown.as_ref().unwrap();
+    let compare = state
+        .compare
+        .as_ref()
+        .expect("smc was flown beside smc-dob");
+    let (a, b) = (shown.readouts(), compare.readouts());
+    let labels = |r: &[(String, String)]| r.iter().map(|x| x.0.clone()).collect::<Vec<_>>();
+    assert_eq!(labels(&a), labels(&b));
+    for (v, rows) in [(shown, &a), (compare, &b)] {
+        let td = v.summary.touchdown.as_ref().expect("both land");
+        let row = |l: &str| &rows.iter().find(|x| x.0 == l).unwrap().1;
+        assert_eq!(row("Outcome"), v.summary.outcome.name());
+        assert!(row("Position error").starts_with(&format!("{:.3} m", td.position_error_m)));
+        assert!(row("Sink rate").starts_with(&format!("{:.3} m/s", td.sink_rate_mps)));
+        assert_eq!(
+            row("  in Gust 1"),
+            &format!("{:.3} m", v.summary.tracking.gusts[0].max_error_m.unwrap())
+        );
+    }
+    // smc has no observer: Gust 1 moves it more than smc-dob, so the two columns differ where they should
+    assert!(
+        compare.summary.tracking.gusts[0].max_error_m > shown.summary.tracking.gusts[0].max_error_m,
+        "smc in Gust 1 {:?} vs smc-dob {:?}",
+        compare.summary.tracking.gusts[0].max_error_m,
+        shown.summary.tracking.gusts[0].max_error_m
+    );
+}
+
+#[test]
+fn the_sections_the_panel_fits_take_their_documented_defaults_and_fly() {
+    use shipland::app::state::sections;
+    let mut state = AppState::new(Scenario::paper());
+    // the seaway: sea state 5's Hs and T0 from the table the sea model cites
+    let sea = sections::sea().expect("sea state 5 parses");
+    assert_eq!(sea.hs_t0(), shipland::sea::sea_state(5));
+    // turbulence: MIL-F-8785C's light level, the filters' floor at 10 ft as MIL-HDBK-1797
+    let turb = sections::turbulence().expect("turbulence parses");
+    assert_eq!(
+        turb.intensity,
+        Some(shipland::wind::TurbulenceIntensity::Light)
+    );
+    assert!((turb.min_altitude_m - 10.0 * 0.3048).abs() < 1e-12);
+    // the sensors paper-rtk fits, the estimate flown, and a quiescent decision that listens to the broadcast
+    state.draft.ship.sea = Some(sea);
+    state.draft.wind.turbulence = Some(turb);
+    state.draft.sensors.imu = sections::imu();
+    state.draft.sensors.gnss = sections::gnss();
+    state.draft.sensors.ship = sections::ship_broadcast();
+    state.draft.sensors.vision = sections::vision();
+    assert!(state.draft.sensors.imu.is_some() && state.draft.sensors.vision.is_some());
+    state.draft.navigation.kind = shipland::nav::NavigationKind::Ekf;
+    state.draft.landing_decision.kind = shipland::deck::DecisionKind::Quiescent;
+    state.draft_changed();
+    // the one check that spans sections: a decision that may wait needs the run to last the wait (the panel shows
+    // the run's end beside the decision's fields for it)
+    let paths: Vec<&str> = state.draft_errors.iter().map(|e| e.path.as_str()).collect();
+    assert_eq!(paths, vec!["simulation.end_time_s"]);
+    state.draft.simulation.end_time_s = 150.0;
+    state.draft_changed();
+    assert_eq!(
+        state.draft_errors,
+        vec![],
+        "every section the panel fits is valid together"
+    );
+    state.rerun_blocking().expect("the edited scenario flies");
+    let v = state.shown.as_ref().unwrap();
+    assert!(
+        v.summary.navigation.is_some(),
+        "the EKF flew: the readouts have its error"
+    );
+    assert!(v.readouts().iter().any(|r| r.0 == "Estimate − truth"));
 }
 
 #[test]

@@ -10,11 +10,13 @@
 //!   the re-run;
 //! - [`worker`]: the simulation thread;
 //! - [`orbit`]: the free and follow cameras;
-//! - [`panels`], [`plots`]: the egui panels, plots, help and keyboard shortcuts;
+//! - [`panels`], [`plots`]: the egui panels, plots, help and keyboard shortcuts; `editor`: the scenario editor
+//!   (each value with its key path, an invalid one's rule beside its field);
 //! - [`deck_panel`]: the landing decision's live status (holding, descending, waved off; the predicted window);
 //! - [`window`]: the window, surface, frame loop and screenshots.
 
 pub mod deck_panel;
+mod editor;
 pub mod orbit;
 pub mod panels;
 pub mod plots;

@@ -1,11 +1,12 @@
-//! The egui panels: readouts, time, camera, layers, scenario editing (with the validation messages inline), the
-//! comparison run, the help window, the keyboard shortcuts, and the 3D view's mouse handling.
+//! The egui panels: readouts (the compared run's beside the shown one's), time, camera, layers, the comparison run,
+//! the help window, the keyboard shortcuts, and the 3D view's mouse handling. The scenario editor is
+//! [`super::editor`].
 
 use super::orbit::Orbit;
 use super::state::{AppState, CameraMode, Jump, SPEED_RANGE};
 use crate::render::CameraKind;
-use crate::scenario::{Axes3, ControllerKind, VehicleKind};
-use egui::{Color32, DragValue, Key, RichText};
+use crate::scenario::ControllerKind;
+use egui::{Color32, Key, RichText};
 
 /// What the panels ask of the window this frame.
 #[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
@@ -39,7 +40,9 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("F1", "this help"),
 ];
 
-const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
+pub(super) const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
+/// The compared run's figures, in the colour of its lines on the plots.
+const COMPARE_TEXT: Color32 = Color32::from_rgb(250, 190, 60);
 
 /// Keyboard shortcuts (ignored while a text field has the focus).
 pub fn handle_keys(ctx: &egui::Context, state: &mut AppState, actions: &mut UiActions) {
@@ -139,7 +142,7 @@ pub fn side_panel_ui(ui: &mut egui::Ui, state: &mut AppState, actions: &mut UiAc
             .show(ui, |ui| layers_ui(ui, state));
         egui::CollapsingHeader::new("Scenario")
             .default_open(true)
-            .show(ui, |ui| scenario_ui(ui, state, actions));
+            .show(ui, |ui| super::editor::scenario_ui(ui, state, actions));
         egui::CollapsingHeader::new("Compare")
             .default_open(false)
             .show(ui, |ui| compare_ui(ui, state, actions));
@@ -151,77 +154,87 @@ fn readouts_ui(ui: &mut egui::Ui, state: &AppState) {
         ui.label("flying the first landing…");
         return;
     };
-    let s = &v.summary;
-    let outcome = s.outcome.name();
-    let color = if outcome == "landed" {
-        Color32::from_rgb(110, 220, 120)
-    } else {
-        ERROR_COLOR
-    };
-    ui.horizontal(|ui| {
-        ui.label("Outcome:");
-        ui.label(RichText::new(outcome).strong().color(color));
-        ui.label(format!("({}, {})", v.scenario.name, v.run.controller));
-    });
-    if let Some(r) = &s.reason {
-        ui.label(RichText::new(r).small());
-    }
-    egui::Grid::new("readouts").num_columns(2).show(ui, |ui| {
-        if let Some(td) = &s.touchdown {
-            ui.label("Touchdown");
-            ui.label(format!(
-                "t = {:.2} s (nominal {:.1} s)",
-                td.time_s, s.nominal_touchdown_s
-            ));
-            ui.end_row();
-            ui.label("Position error");
-            ui.label(format!(
-                "{:.3} m (long. {:+.3}, lat. {:+.3})",
-                td.position_error_m, td.longitudinal_error_m, td.lateral_error_m
-            ));
-            ui.end_row();
-            ui.label("Sink rate");
-            ui.label(format!(
-                "{:.3} m/s (limit {:.2})",
-                td.sink_rate_mps, v.scenario.touchdown.max_sink_rate_mps
-            ));
-            ui.end_row();
-            ui.label("Relative speed");
-            ui.label(format!("{:.3} m/s", td.relative_speed_mps));
-            ui.end_row();
+    let outcome_color = |name: &str| {
+        if name == "landed" {
+            Color32::from_rgb(110, 220, 120)
         } else {
-            ui.label("Touchdown");
-            ui.label("none");
-            ui.end_row();
+            ERROR_COLOR
         }
-        ui.label("Max tracking error");
-        ui.label(format!(
-            "{:.3} m (RMS {:.3})",
-            s.tracking.max_error_m, s.tracking.rms_error_m
-        ));
-        ui.end_row();
-        for g in &s.tracking.gusts {
-            ui.label(format!("  in {}", g.name));
-            ui.label(
-                g.max_error_m
-                    .map_or("not reached".to_string(), |e| format!("{e:.3} m")),
-            );
+    };
+    ui.label(RichText::new(format!("{} scenario", v.scenario.name)).weak());
+    let rows = v.readouts();
+    // the compared controller's figures in a column beside the shown run's, row by row
+    let compare = state.compare.as_ref().map(|c| c.readouts());
+    let n_cols = if compare.is_some() { 3 } else { 2 };
+    egui::Grid::new("readouts")
+        .num_columns(n_cols)
+        .striped(compare.is_some())
+        .show(ui, |ui| {
+            ui.label("");
+            ui.label(RichText::new(&v.run.controller).strong());
+            if let Some(c) = &state.compare {
+                ui.label(
+                    RichText::new(&c.run.controller)
+                        .strong()
+                        .color(COMPARE_TEXT),
+                );
+            }
             ui.end_row();
-        }
-        if let Some(n) = &s.navigation {
-            ui.label("Estimate − truth");
-            ui.label(format!(
-                "RMS {:.3} m, max {:.3} m, mean NEES {:.1} (9 if consistent)",
-                n.rms_position_error_m, n.max_position_error_m, n.nees_mean
-            ));
-            ui.end_row();
-            if let Some((e, s3)) = v.nav_error_at(state.playback.t_s) {
-                ui.label("  now");
-                ui.label(format!("{e:.3} m (3σ {s3:.3} m)"));
+            for (label, value) in &rows {
+                ui.label(label);
+                let other = compare.as_ref().map(|c| {
+                    c.iter()
+                        .find(|(l, _)| l == label)
+                        .map_or("—", |(_, x)| x.as_str())
+                });
+                if label == "Outcome" {
+                    ui.label(RichText::new(value).strong().color(outcome_color(value)));
+                    if let Some(o) = other {
+                        ui.label(RichText::new(o).strong().color(outcome_color(o)));
+                    }
+                } else {
+                    ui.label(value);
+                    if let Some(o) = other {
+                        ui.label(RichText::new(o).color(COMPARE_TEXT));
+                    }
+                }
                 ui.end_row();
             }
-        }
-    });
+            if v.summary.navigation.is_some()
+                && let Some((e, s3)) = v.nav_error_at(state.playback.t_s)
+            {
+                ui.label("  now");
+                ui.label(format!("{e:.3} m (3σ {s3:.3} m)"));
+                if let Some(Some((e, s3))) = state
+                    .compare
+                    .as_ref()
+                    .map(|c| c.nav_error_at(state.playback.t_s))
+                {
+                    ui.label(RichText::new(format!("{e:.3} m (3σ {s3:.3} m)")).color(COMPARE_TEXT));
+                }
+                ui.end_row();
+            }
+        });
+    let s = &v.summary;
+    if let Some(r) = &s.reason {
+        ui.add(
+            egui::Label::new(RichText::new(format!("{}: {r}", v.run.controller)).small()).wrap(),
+        );
+    }
+    if let Some(r) = state
+        .compare
+        .as_ref()
+        .and_then(|c| c.summary.reason.as_ref().map(|r| (c, r)))
+    {
+        ui.add(
+            egui::Label::new(
+                RichText::new(format!("{}: {}", r.0.run.controller, r.1))
+                    .small()
+                    .color(COMPARE_TEXT),
+            )
+            .wrap(),
+        );
+    }
 }
 
 fn time_ui(ui: &mut egui::Ui, state: &mut AppState) {
@@ -323,236 +336,8 @@ fn layers_ui(ui: &mut egui::Ui, state: &mut AppState) {
     ui.checkbox(&mut state.inset, "Deck inset (overview)");
 }
 
-/// A number field; returns whether it changed.
-fn num(ui: &mut egui::Ui, v: &mut f64, speed: f64) -> bool {
-    ui.add(DragValue::new(v).speed(speed).max_decimals(3))
-        .changed()
-}
-
-fn vec3_ui(ui: &mut egui::Ui, v: &mut [f64; 3], speed: f64) -> bool {
-    let mut changed = false;
-    for x in v.iter_mut() {
-        changed |= num(ui, x, speed);
-    }
-    changed
-}
-
-fn axes3_ui(ui: &mut egui::Ui, a: &mut Axes3, speed: f64) -> bool {
-    let mut v = a.to_array();
-    let changed = vec3_ui(ui, &mut v, speed);
-    if changed {
-        *a = Axes3::PerAxis(v);
-    }
-    changed
-}
-
-/// The messages of the draft's problems under `path`, in red, as the command line prints them.
-fn errors_ui(ui: &mut egui::Ui, state: &AppState, path: &str) {
-    for e in state.errors_at(path) {
-        ui.label(RichText::new(e.to_string()).color(ERROR_COLOR).small());
-    }
-}
-
-fn scenario_ui(ui: &mut egui::Ui, state: &mut AppState, actions: &mut UiActions) {
-    let mut changed = false;
-    ui.label(RichText::new(format!("scenario `{}`", state.draft.name)).weak());
-    let n_gusts = state.draft.wind.gusts.len();
-    for i in 0..n_gusts {
-        let name = state.draft.wind.gusts[i].name.clone();
-        egui::CollapsingHeader::new(format!("{name} (wind.gusts[{i}])"))
-            .id_salt(("gust", i))
-            .default_open(i == 0)
-            .show(ui, |ui| {
-                egui::Grid::new(("gust_grid", i))
-                    .num_columns(2)
-                    .show(ui, |ui| {
-                        let g = &mut state.draft.wind.gusts[i];
-                        ui.label("onset (s)");
-                        changed |= num(ui, &mut g.start_s, 0.1);
-                        ui.end_row();
-                        ui.label("peak x y z (m/s)");
-                        ui.horizontal(|ui| changed |= vec3_ui(ui, &mut g.peak_mps, 0.1));
-                        ui.end_row();
-                        ui.label("rise (s)");
-                        changed |= num(ui, &mut g.rise_s, 0.05);
-                        ui.end_row();
-                        ui.label("hold (s)");
-                        changed |= num(ui, &mut g.hold_s, 0.05);
-                        ui.end_row();
-                        ui.label("decay (s)");
-                        changed |= num(ui, &mut g.decay_s, 0.05);
-                        ui.end_row();
-                    });
-                errors_ui(ui, state, &format!("wind.gusts[{i}]"));
-            });
-    }
-    ui.horizontal(|ui| {
-        ui.label("steady wind x y z (m/s)");
-        changed |= vec3_ui(ui, &mut state.draft.wind.steady_mps, 0.1);
-    });
-    errors_ui(ui, state, "wind.steady_mps");
-
-    egui::CollapsingHeader::new("Ship motion (ship.motion)")
-        .default_open(false)
-        .show(ui, |ui| {
-            if state.draft.ship.sea.is_some() {
-                ui.label(
-                    RichText::new("this scenario's deck moves with a sea state (ship.sea); the sinusoids below are unused")
-                        .small()
-                        .weak(),
-                );
-            }
-            let m = &mut state.draft.ship.motion;
-            egui::Grid::new("ship_motion").num_columns(3).show(ui, |ui| {
-                ui.label("");
-                ui.label("amplitude");
-                ui.label("period (s)");
-                ui.end_row();
-                for (i, h) in m.heave.iter_mut().enumerate() {
-                    ui.label(format!("heave[{i}] (m)"));
-                    changed |= num(ui, &mut h.amplitude_m, 0.02);
-                    changed |= num(ui, &mut h.period_s, 0.1);
-                    ui.end_row();
-                }
-                for (name, list) in [("pitch", &mut m.pitch), ("roll", &mut m.roll)] {
-                    for (i, a) in list.iter_mut().enumerate() {
-                        ui.label(format!("{name}[{i}] (°)"));
-                        changed |= num(ui, &mut a.amplitude_deg, 0.05);
-                        changed |= num(ui, &mut a.period_s, 0.1);
-                        ui.end_row();
-                    }
-                }
-            });
-            errors_ui(ui, state, "ship.motion");
-        });
-
-    egui::CollapsingHeader::new("Vehicle (uav)")
-        .default_open(true)
-        .show(ui, |ui| {
-            let kind = state.draft.uav.kind;
-            egui::ComboBox::from_label("kind")
-                .selected_text(kind.name())
-                .show_ui(ui, |ui| {
-                    for k in VehicleKind::ALL {
-                        if ui.selectable_label(kind == k, k.name()).clicked() && k != kind {
-                            // another kind brings its whole vehicle: the [uav] section of the preset that flies it
-                            // (the paper's point-force body or paper-multirotor's X8), mass and gear kept
-                            let preset = match k {
-                                VehicleKind::PointForce => "paper",
-                                VehicleKind::Multirotor => "paper-multirotor",
-                            };
-                            if let Ok(p) = crate::scenario::Scenario::preset(preset) {
-                                let mass_kg = state.draft.uav.mass_kg;
-                                state.draft.uav = p.uav;
-                                state.draft.uav.mass_kg = mass_kg;
-                                changed = true;
-                            }
-                        }
-                    }
-                });
-            egui::Grid::new("uav").num_columns(2).show(ui, |ui| {
-                ui.label("mass (kg)");
-                changed |= num(ui, &mut state.draft.uav.mass_kg, 0.1);
-                ui.end_row();
-                if let Some(m) = state.draft.uav.multirotor.as_mut() {
-                    ui.label("max tilt (°)");
-                    changed |= num(ui, &mut m.max_tilt_deg, 0.5);
-                    ui.end_row();
-                    ui.label("motor lag τ (s)");
-                    changed |= num(ui, &mut m.motor_time_constant_s, 0.001);
-                    ui.end_row();
-                }
-            });
-            errors_ui(ui, state, "uav");
-        });
-
-    egui::CollapsingHeader::new("Controller (controller)")
-        .default_open(true)
-        .show(ui, |ui| {
-            let c = &mut state.draft.controller;
-            egui::ComboBox::from_label("kind")
-                .selected_text(c.kind.name())
-                .show_ui(ui, |ui| {
-                    for k in ControllerKind::ALL {
-                        changed |= ui.selectable_value(&mut c.kind, k, k.name()).changed();
-                    }
-                });
-            egui::Grid::new("gains").num_columns(2).show(ui, |ui| {
-                if c.kind == ControllerKind::Pid {
-                    ui.label("Kp pos x y z");
-                    ui.horizontal(|ui| changed |= axes3_ui(ui, &mut c.pid.kp_pos, 0.01));
-                    ui.end_row();
-                    ui.label("Kp vel x y z");
-                    ui.horizontal(|ui| changed |= axes3_ui(ui, &mut c.pid.kp_vel, 0.01));
-                    ui.end_row();
-                    ui.label("Ki vel x y z");
-                    ui.horizontal(|ui| changed |= axes3_ui(ui, &mut c.pid.ki_vel, 0.01));
-                    ui.end_row();
-                } else {
-                    ui.label("Kp x y z");
-                    ui.horizontal(|ui| changed |= axes3_ui(ui, &mut c.kp, 0.01));
-                    ui.end_row();
-                    ui.label("Kd x y z");
-                    ui.horizontal(|ui| changed |= axes3_ui(ui, &mut c.kd, 0.01));
-                    ui.end_row();
-                    ui.label("observer gain L");
-                    changed |= num(ui, &mut c.observer_gain, 0.1);
-                    ui.end_row();
-                }
-            });
-            errors_ui(ui, state, "controller");
-        });
-
-    if changed {
-        state.draft_changed();
-    }
-    if !state.draft_errors.is_empty() {
-        ui.label(
-            RichText::new(format!(
-                "{} invalid value(s): the shown run is kept until they are fixed",
-                state.draft_errors.len()
-            ))
-            .color(ERROR_COLOR),
-        );
-    }
-    ui.horizontal(|ui| {
-        let valid = state.draft_errors.is_empty();
-        if ui
-            .add_enabled(valid, egui::Button::new("Re-run (R)"))
-            .clicked()
-        {
-            actions.rerun = true;
-        }
-        ui.checkbox(&mut state.auto_rerun, "auto re-run");
-        if state.pending.is_some() {
-            ui.spinner();
-            ui.label("computing…");
-        }
-    });
-    if state.auto_rerun && state.dirty && state.draft_errors.is_empty() {
-        actions.rerun = true;
-    }
-    ui.horizontal(|ui| {
-        ui.label("TOML");
-        ui.add(egui::TextEdit::singleline(&mut state.toml_path).desired_width(150.0));
-        if ui.button("Load").clicked() {
-            let p = std::path::PathBuf::from(state.toml_path.trim());
-            if state.load_toml(&p).is_ok() && state.auto_rerun {
-                actions.rerun = true;
-            }
-        }
-        if ui.button("Save").clicked() {
-            let p = std::path::PathBuf::from(state.toml_path.trim());
-            let _ = state.save_toml(&p);
-        }
-    });
-    if !state.status.is_empty() {
-        ui.label(RichText::new(&state.status).small());
-    }
-}
-
 fn compare_ui(ui: &mut egui::Ui, state: &mut AppState, actions: &mut UiActions) {
-    ui.label("Overlay a second controller's run of the same scenario on the plots:");
+    ui.label("Fly a second controller on the same scenario: its numbers beside the first in the readouts, its lines dashed on the plots.");
     let before = state.compare_kind;
     ui.horizontal_wrapped(|ui| {
         ui.selectable_value(&mut state.compare_kind, None, "none");
@@ -566,14 +351,6 @@ fn compare_ui(ui: &mut egui::Ui, state: &mut AppState, actions: &mut UiActions) 
         } else {
             actions.rerun = true;
         }
-    }
-    if let Some(c) = &state.compare {
-        ui.label(format!(
-            "{}: {}, max error {:.3} m",
-            c.run.controller,
-            c.summary.outcome.name(),
-            c.summary.tracking.max_error_m
-        ));
     }
 }
 

@@ -14,11 +14,7 @@ impl AppState {
 
     /// The messages of the draft's problems whose key path starts with `path` (for inline display).
     pub fn errors_at<'a>(&'a self, path: &'a str) -> impl Iterator<Item = &'a FieldError> + 'a {
-        self.draft_errors.iter().filter(move |e| {
-            e.path == path
-                || (e.path.starts_with(path)
-                    && matches!(e.path.as_bytes().get(path.len()), Some(b'[') | Some(b'.')))
-        })
+        errors_under(&self.draft_errors, path)
     }
 
     /// Loads the draft from a TOML file (parsed and validated as `shipland run --scenario` does); on success the
@@ -47,5 +43,64 @@ impl AppState {
             Err(e) => e.clone(),
         };
         r
+    }
+}
+
+/// The problems whose key path is `path` or lies under it (`path[…]` or `path.…`, not `path_other`).
+pub fn errors_under<'a>(
+    errors: &'a [FieldError],
+    path: &'a str,
+) -> impl Iterator<Item = &'a FieldError> + 'a {
+    errors.iter().filter(move |e| {
+        e.path == path
+            || (e.path.starts_with(path)
+                && matches!(e.path.as_bytes().get(path.len()), Some(b'[') | Some(b'.')))
+    })
+}
+
+/// The sections the panels fit to a scenario that has none, each with the defaults its documentation gives (a
+/// section parsed from TOML takes its serde defaults) or the figures the preset that fits it cites.
+pub mod sections {
+    use crate::scenario::Scenario;
+    use crate::sea::SeaConfig;
+    use crate::sensors::{GnssConfig, ImuConfig, ShipBroadcastConfig, VisionConfig};
+    use crate::wind::TurbulenceConfig;
+
+    fn from_toml<T: serde::de::DeserializeOwned>(text: &str) -> Option<T> {
+        toml::from_str(text).ok()
+    }
+
+    fn from_preset<T>(preset: &str, get: impl FnOnce(Scenario) -> Option<T>) -> Option<T> {
+        Scenario::preset(preset).ok().and_then(get)
+    }
+
+    /// Dryden at MIL-F-8785C's light intensity, the other keys at their defaults.
+    pub fn turbulence() -> Option<TurbulenceConfig> {
+        from_toml("model = \"dryden\"\nintensity = \"light\"")
+    }
+
+    /// Sea state 5 (Pierson–Moskowitz, head seas), the other keys at their defaults.
+    pub fn sea() -> Option<SeaConfig> {
+        from_toml("sea_state = 5")
+    }
+
+    /// paper-rtk's IMU.
+    pub fn imu() -> Option<ImuConfig> {
+        from_preset("paper-rtk", |p| p.sensors.imu)
+    }
+
+    /// paper-rtk's GNSS receiver.
+    pub fn gnss() -> Option<GnssConfig> {
+        from_preset("paper-rtk", |p| p.sensors.gnss)
+    }
+
+    /// paper-rtk's ship's broadcast.
+    pub fn ship_broadcast() -> Option<ShipBroadcastConfig> {
+        from_preset("paper-rtk", |p| p.sensors.ship)
+    }
+
+    /// paper-vision's deck camera.
+    pub fn vision() -> Option<VisionConfig> {
+        from_preset("paper-vision", |p| p.sensors.vision)
     }
 }

@@ -12,6 +12,7 @@ mod playback;
 mod rerun;
 mod run_view;
 
+pub use draft::{errors_under, sections};
 pub use playback::{Jump, Playback, SPEED_RANGE};
 pub use rerun::{RerunError, RunRequest, RunResponse, compute};
 pub use run_view::{MAX_PLOT_POINTS, PlotData, RunView, Series, decimate, gear_height_over_deck_m};
@@ -60,6 +61,11 @@ pub struct AppState {
     pub compare: Option<RunView>,
     /// The controller of the comparison run.
     pub compare_kind: Option<ControllerKind>,
+    /// The run shown before the last edit of the scenario (drawn under the shown run on the plots, to see what
+    /// the edit changed); none before the first edit.
+    pub before: Option<RunView>,
+    /// Draw [`AppState::before`] on the plots.
+    pub show_before: bool,
     /// The scenario being edited.
     pub draft: Scenario,
     /// The draft's validation problems (shown inline; empty when valid).
@@ -105,6 +111,8 @@ impl AppState {
             shown: None,
             compare: None,
             compare_kind: None,
+            before: None,
+            show_before: true,
             draft: scenario,
             draft_errors,
             auto_rerun: true,

@@ -69,7 +69,8 @@ impl AppState {
     }
 
     /// Takes the worker's answer: a newer run replaces the shown one (the time cursor stays where it was, within
-    /// the new run; on the first run it goes to the touchdown); an older answer is dropped.
+    /// the new run; on the first run it goes to the touchdown); an older answer is dropped. The replaced run
+    /// becomes [`AppState::before`] when the new one flew another scenario.
     pub fn accept(&mut self, resp: RunResponse) {
         if resp.id < self.shown_id {
             return;
@@ -88,6 +89,13 @@ impl AppState {
                     main.compute_s
                 );
                 self.shown_id = resp.id;
+                // a run of an edited scenario keeps the one it replaces as "before"; a re-run of the same scenario
+                // (another comparison controller) keeps the older "before"
+                if let Some(old) = self.shown.take()
+                    && old.scenario != main.scenario
+                {
+                    self.before = Some(old);
+                }
                 self.shown = Some(main);
                 self.compare = compare;
                 if first {

@@ -96,6 +96,68 @@ impl RunView {
         })
     }
 
+    /// The readouts' rows, a label and a value each, in the panel's order: outcome, touchdown figures (or "none"),
+    /// the tracking error overall and in each gust, the navigation's error when it estimates. A compared run gives
+    /// the same labels for the same scenario, so the panel sets the two side by side.
+    pub fn readouts(&self) -> Vec<(String, String)> {
+        let s = &self.summary;
+        let mut rows = vec![("Outcome".to_string(), s.outcome.name().to_string())];
+        match &s.touchdown {
+            Some(td) => {
+                rows.push((
+                    "Touchdown".into(),
+                    format!(
+                        "t = {:.2} s (nominal {:.1} s)",
+                        td.time_s, s.nominal_touchdown_s
+                    ),
+                ));
+                rows.push((
+                    "Position error".into(),
+                    format!(
+                        "{:.3} m (long. {:+.3}, lat. {:+.3})",
+                        td.position_error_m, td.longitudinal_error_m, td.lateral_error_m
+                    ),
+                ));
+                rows.push((
+                    "Sink rate".into(),
+                    format!(
+                        "{:.3} m/s (limit {:.2})",
+                        td.sink_rate_mps, self.scenario.touchdown.max_sink_rate_mps
+                    ),
+                ));
+                rows.push((
+                    "Relative speed".into(),
+                    format!("{:.3} m/s", td.relative_speed_mps),
+                ));
+            }
+            None => rows.push(("Touchdown".into(), "none".into())),
+        }
+        rows.push((
+            "Max tracking error".into(),
+            format!(
+                "{:.3} m (RMS {:.3})",
+                s.tracking.max_error_m, s.tracking.rms_error_m
+            ),
+        ));
+        for g in &s.tracking.gusts {
+            rows.push((
+                format!("  in {}", g.name),
+                g.max_error_m
+                    .map_or("not reached".to_string(), |e| format!("{e:.3} m")),
+            ));
+        }
+        if let Some(n) = &s.navigation {
+            rows.push((
+                "Estimate − truth".into(),
+                format!(
+                    "RMS {:.3} m, max {:.3} m, mean NEES {:.1} (9 if consistent)",
+                    n.rms_position_error_m, n.max_position_error_m, n.nees_mean
+                ),
+            ));
+        }
+        rows
+    }
+
     /// Last logged time.
     pub fn end_s(&self) -> f64 {
         self.scene.end_s
