@@ -330,11 +330,49 @@ fn report_cli_validates_controllers_and_flies_only_those_chosen() {
     let (_, rows) = table(&md, "summary");
     let names: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
     assert_eq!(names, ["pid", "smc"]);
+
     for f in FIGURE_FILES {
         let (w, h, _) = decode(&out.join(f));
         assert_eq!((w, h), FIGURE_SIZE_PX, "{f}");
     }
     let _ = std::fs::remove_dir_all(&bad);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The count `shipland report` prints is the figures it wrote: a multirotor's report has vehicle.png beside the seven
+/// of every report, and the CLI said "and 7 figures" whatever it wrote (regression).
+#[test]
+fn report_cli_counts_the_figures_it_wrote() {
+    let out = scratch("cli-count");
+    let o = Command::new(env!("CARGO_BIN_EXE_shipland"))
+        .args([
+            "report",
+            "--preset",
+            "paper-multirotor",
+            "--controllers",
+            "smc-dob",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let pngs = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .path()
+                .extension()
+                .is_some_and(|x| x == "png")
+        })
+        .count();
+    assert_eq!(pngs, FIGURE_FILES.len() + 1, "the seven and vehicle.png");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains(&format!("report.md, report.html and {pngs} figures")),
+        "{pngs} PNGs written; it said: {stdout}"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -441,11 +441,14 @@ fn report_figures_as_svg_keep_text_as_text() {
     );
     let html = std::fs::read_to_string(d.join("report.html")).unwrap();
     assert!(html.contains("data:image/svg+xml;base64,"));
+    let md = std::fs::read_to_string(d.join("report.md")).unwrap();
+    assert!(md.contains("](tracking_error.svg)"));
+    // and it says what they are (it said "the PNGs" whatever the format)
     assert!(
-        std::fs::read_to_string(d.join("report.md"))
-            .unwrap()
-            .contains("](tracking_error.svg)")
+        md.contains("the figures are the SVGs next to this file"),
+        "{md}"
     );
+    assert!(!md.contains("PNG"), "{md}");
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -157,7 +157,7 @@ fn panel<DB: DrawingBackend>(
                 Rectangle::new([(x, y - 6), (x + 16, y + 6)], deck_colour.filled())
             });
     }
-    // the target: a red star, under the points
+    // the target: a red star under the points, and its outline over them and the ellipses (a cluster of landed points hid it)
     let star: Vec<(i32, i32)> = (0..10)
         .map(|i| {
             let a = std::f64::consts::FRAC_PI_2 + i as f64 * std::f64::consts::PI / 5.0;
@@ -166,6 +166,8 @@ fn panel<DB: DrawingBackend>(
         })
         .collect();
     let small: Vec<(i32, i32)> = star.iter().map(|p| (p.0 / 2, p.1 / 2)).collect();
+    let mut outline = star.clone();
+    outline.push(star[0]);
     chart
         .draw_series(std::iter::once(
             EmptyElement::at((0.0, 0.0)) + Polygon::new(star, RED.filled()),
@@ -219,6 +221,10 @@ fn panel<DB: DrawingBackend>(
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
         }
     }
+    // last: the target's outline over the points and the ellipses
+    chart.draw_series(std::iter::once(
+        EmptyElement::at((0.0, 0.0)) + PathElement::new(outline, RED.stroke_width(2)),
+    ))?;
     chart
         .configure_series_labels()
         .label_font(("sans-serif", 18))

@@ -36,12 +36,24 @@ pub(crate) fn report(args: ReportArgs, quiet: bool) -> Result<()> {
             ),
             None => outln!("UUB {}: {}", u.controller, u.verdict()),
         }
+        // a bound that fails says where and which part (the approach's numbers alone can all look fine)
+        for f in u.failures() {
+            outln!("  {f}");
+        }
     }
+    // the figures written, whatever the scenario adds to the seven of every report (vehicle.png, deck.png, …)
+    let figures = report
+        .files
+        .iter()
+        .filter(|f| {
+            f.extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("png") || e.eq_ignore_ascii_case("svg"))
+        })
+        .count();
     outln!(
-        "wrote {} files to {}: report.md, report.html and {} figures",
+        "wrote {} files to {}: report.md, report.html and {figures} figures",
         report.files.len(),
         out.display(),
-        shipland::report::FIGURE_FILES.len()
     );
     Ok(())
 }

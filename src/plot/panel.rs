@@ -42,6 +42,7 @@ pub fn draw_panel<DB: DrawingBackend>(
     };
     // The windows' and markers' labels sit in a band above the data: the y range grows until the band holds their
     // rows, so no curve nor limit line runs through a label.
+    let y1_data = y1;
     let mut y1 = y1;
     let mut label_band_px = 0;
     if labels {
@@ -85,9 +86,12 @@ pub fn draw_panel<DB: DrawingBackend>(
         );
         if placement.is_none() && panel.y_range.is_none() {
             let plot_h = (plot.1.end - plot.1.start) as f64;
-            let band = (h + 2 * LEGEND_INSET_PX) as f64;
+            // the legend sits under the labels' band: both bands above the data, measured from the data's top
+            // (growing the already grown range by the legend's band alone left it short by L·B/H pixels, and the
+            // bound lines of sliding_surface.png ran through the legends' last rows)
+            let band = (label_band_px + h + 2 * LEGEND_INSET_PX) as f64;
             if plot_h > band + 20.0 {
-                y1 = top_with_band(y0, y1, plot_h, band);
+                y1 = top_with_band(y0, y1_data, plot_h, band);
                 let chart = build(y1).map_err(&e)?;
                 let obstacles =
                     panel_obstacles(panel, (x_range, y1), windows, markers, labels, |p| {

@@ -81,8 +81,14 @@ fn fmt_vec(v: [f64; 3], d: usize) -> String {
     format!("[{:.d$}, {:.d$}, {:.d$}]", v[0], v[1], v[2])
 }
 
-/// The report's blocks: scenario, summary table, UUB check, figures.
-pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubCheck]) -> Vec<Block> {
+/// The report's blocks: scenario, summary table, UUB check, figures (`figures_ext`: the figures' file extension,
+/// `png` or `svg`, named in the opening paragraph).
+pub fn report_blocks(
+    scenario: &Scenario,
+    runs: &[ControllerRun],
+    uub: &[UubCheck],
+    figures_ext: &str,
+) -> Vec<Block> {
     let mut b = Vec::new();
     let names: Vec<&str> = runs.iter().map(|r| r.run.controller.as_str()).collect();
     b.push(Block::Heading(
@@ -91,13 +97,14 @@ pub fn report_blocks(scenario: &Scenario, runs: &[ControllerRun], uub: &[UubChec
     ));
     b.push(Block::Para(format!(
         "Written by `shipland report` from its own runs of the scenario with {} (seed {}). Every number below is \
-         measured from those runs; the figures are the PNGs next to this file.",
+         measured from those runs; the figures are the {}s next to this file.",
         names
             .iter()
             .map(|n| format!("`{n}`"))
             .collect::<Vec<_>>()
             .join(", "),
-        scenario.simulation.seed
+        scenario.simulation.seed,
+        figures_ext.to_uppercase()
     )));
 
     b.push(Block::Heading(2, "Scenario".into()));

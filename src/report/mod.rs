@@ -123,7 +123,7 @@ pub fn write_report_as(
     let runs = fly_all(scenario, kinds)?;
     let uub: Vec<UubCheck> = runs.iter().filter_map(|r| uub_check(scenario, r)).collect();
     let images = figures::render_all_as(scenario, &runs, &uub, format)?;
-    let mut blocks = report_blocks(scenario, &runs, &uub);
+    let mut blocks = report_blocks(scenario, &runs, &uub, format.ext());
     for b in &mut blocks {
         if let Block::Figure(file, _) = b {
             *file = format.file_name(file);

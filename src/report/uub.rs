@@ -180,6 +180,33 @@ pub fn uub_check(scenario: &Scenario, cr: &ControllerRun) -> Option<UubCheck> {
 }
 
 impl UubCheck {
+    /// Where the bound with the loop's whole mismatch fails, a phrase per window: its name and span, the largest
+    /// ‖s‖ and the bound, and how far ‖s‖ rises above the comparison-lemma envelope (the ultimate bound can hold
+    /// while the envelope, which starts from ‖s(t₀)‖, is exceeded early in a window). Empty when it holds.
+    pub fn failures(&self) -> Vec<String> {
+        self.windows
+            .iter()
+            .filter(|w| !w.loop_mismatch.holds)
+            .map(|w| {
+                let which = if w.max_s_mps <= w.loop_mismatch.bound_mps {
+                    "the ultimate bound holds, the envelope from ‖s(t₀)‖ does not"
+                } else {
+                    "the ultimate bound too"
+                };
+                format!(
+                    "in {} ({:.2}–{:.2} s) ‖s‖ rises {:.4} m/s above the envelope; max |s| {:.4} m/s against the bound \
+                     {:.4} m/s: {which}",
+                    w.name,
+                    w.start_s,
+                    w.end_s,
+                    w.loop_mismatch.worst_excess_mps,
+                    w.max_s_mps,
+                    w.loop_mismatch.bound_mps
+                )
+            })
+            .collect()
+    }
+
     /// The verdict in words: `holds`, `does not hold`, or `not evaluated (no samples)` when the run has no sample in
     /// any window (nothing to check).
     pub fn verdict(&self) -> &'static str {
@@ -297,6 +324,10 @@ pub fn uub_blocks(uub: &[UubCheck]) -> Vec<Block> {
             "The UUB inequality with δ **{}** at every sample of every window",
             u.verdict()
         );
+        let fails = u.failures();
+        if !fails.is_empty() {
+            let _ = write!(t, " ({})", fails.join("; "));
+        }
         if u.holds_with_estimation_error_only {
             t.push_str(", and so does the one with δ_d alone.");
         } else {
@@ -349,5 +380,60 @@ mod tests {
         let md = to_markdown(&uub_blocks(&[u]));
         assert!(md.contains("not evaluated (no samples)"), "{md}");
         assert!(!md.contains("does not hold"), "{md}");
+    }
+
+    /// Regression: `report --preset paper-rtk` said "UUB smc-dob: does not hold" beside an approach whose largest ‖s‖
+    /// is under the bound: the envelope from ‖s(t₀)‖ was exceeded, not the ultimate bound. The verdict says which.
+    #[test]
+    fn a_failed_bound_names_its_window_and_which_part_fails() {
+        let check = |worst_excess_mps: f64, holds: bool| BoundCheck {
+            delta_n: 20.0,
+            bound_mps: 0.3248,
+            worst_excess_mps,
+            peak_envelope_use: 1.0 + worst_excess_mps,
+            holds,
+        };
+        let window = |name: &str, max_s_mps: f64, excess: f64| UubWindow {
+            name: name.into(),
+            start_s: 0.5,
+            end_s: 51.75,
+            s_start_mps: 0.0,
+            max_s_mps,
+            estimation: check(0.0, true),
+            loop_mismatch: check(excess, excess <= 0.0),
+            actuator_mismatch_n: 1.0,
+        };
+        let u = UubCheck {
+            controller: "smc-dob".into(),
+            mass_kg: 40.0,
+            lambda_min_kd_per_s: 4.0,
+            windows: vec![
+                window("approach", 0.2172, 0.0106),
+                window("Gust 1", 0.1, -0.01),
+            ],
+            holds: false,
+            holds_with_estimation_error_only: true,
+        };
+        let f = u.failures();
+        assert_eq!(f.len(), 1, "only the approach fails: {f:?}");
+        assert!(
+            f[0].starts_with("in approach (0.50–51.75 s) ‖s‖ rises 0.0106 m/s above the envelope"),
+            "{}",
+            f[0]
+        );
+        assert!(
+            f[0].ends_with("the ultimate bound holds, the envelope from ‖s(t₀)‖ does not"),
+            "{}",
+            f[0]
+        );
+        let md = to_markdown(&uub_blocks(std::slice::from_ref(&u)));
+        assert!(
+            md.contains("**does not hold** at every sample of every window (in approach"),
+            "{md}"
+        );
+        // above the bound itself, it says so
+        let mut over = u.clone();
+        over.windows[0].max_s_mps = 0.4;
+        assert!(over.failures()[0].ends_with("the ultimate bound too"));
     }
 }

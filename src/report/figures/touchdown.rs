@@ -69,37 +69,44 @@ pub(super) fn touchdown<DB: DrawingBackend>(
         true,
     )?;
     let main = last(main_run(runs));
+    // the deck's heave (m) above its roll and pitch (°): one unit per axis
     let heave = Panel::new(
-        "deck heave (m), pitch, roll (deg)",
+        "deck heave (m)",
+        vec![Series::new(
+            "heave",
+            BLACK,
+            plot::points(&main, |s| s.t_s, |s| s.deck_heave_m),
+        )],
+    );
+    let angles = Panel::new(
+        "deck pitch, roll (°)",
         vec![
             Series::new(
-                "heave (m)",
-                BLACK,
-                plot::points(&main, |s| s.t_s, |s| s.deck_heave_m),
-            ),
-            Series::new(
-                "pitch (deg)",
+                "pitch",
                 ORANGE,
                 plot::points(&main, |s| s.t_s, |s| s.deck_pitch_deg),
             )
             .dashed(),
             Series::new(
-                "roll (deg)",
+                "roll",
                 BLUE,
                 plot::points(&main, |s| s.t_s, |s| s.deck_roll_deg),
             )
             .dashed(),
         ],
     );
+    let h = cells[1].dim_in_pixel().1;
+    let (top, bottom) = cells[1].split_vertically(h * 45 / 100);
+    draw_panel(what, &top, &heave, x_range, &[], &markers, None, true)?;
     draw_panel(
         what,
-        &cells[1],
-        &heave,
+        &bottom,
+        &angles,
         x_range,
         &[],
         &markers,
         Some("time (s)"),
-        true,
+        false,
     )?;
     let mut sink: Vec<Series> = runs
         .iter()
@@ -181,7 +188,8 @@ fn deck_top_view<DB: DrawingBackend>(
         None => ((x0 - 2.0, x1 + 2.0), (y0 - 2.0, y1 + 2.0)),
     };
     let caption = match zoom_half_m {
-        Some(h) => format!("Zoom: ±{:.0} cm around the target", 100.0 * h),
+        // the axes' extents follow the cell's shape (equal scales), so the caption names none
+        Some(_) => "Zoom around the target (equal scales)".to_string(),
         None => "Top view of the flight deck (deck frame, origin at the target)".to_string(),
     };
     let body = area.titled(&caption, font(17)).map_err(&e)?;
@@ -282,6 +290,14 @@ fn deck_top_view<DB: DrawingBackend>(
             ))
             .legend(|(x, y)| PathElement::new(vec![(x + 2, y), (x + 22, y)], RED.stroke_width(2)));
     }
+    // the target under the tracks and the touchdown points, so a touchdown on it stays visible
+    chart
+        .draw_series(std::iter::once(
+            EmptyElement::at((0.0, 0.0)) + star(11.0, RED.mix(0.9).filled()),
+        ))
+        .map_err(&e)?
+        .label("target")
+        .legend(star_swatch);
     let target_ship = ship.geometry.target_ship_m;
     for r in runs {
         let col = controller_color(&r.run.controller);
@@ -315,13 +331,6 @@ fn deck_top_view<DB: DrawingBackend>(
                 .legend(move |(x, y)| Circle::new((x + 12, y), 5, col.filled()));
         }
     }
-    chart
-        .draw_series(std::iter::once(
-            EmptyElement::at((0.0, 0.0)) + star(11.0, RED.mix(0.9).filled()),
-        ))
-        .map_err(&e)?
-        .label("target")
-        .legend(star_swatch);
     if zoom_half_m.is_some() {
         return Ok(());
     }

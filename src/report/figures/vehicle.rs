@@ -6,6 +6,9 @@ use crate::plot::{self, BLACK, Legend, Panel, RED, RGBColor, Series, TimeSeriesF
 use crate::report::{ControllerRun, FIGURE_SIZE_PX};
 use crate::scenario::Scenario;
 
+/// The colour of the rotor speeds.
+const ROTOR_COLOR: RGBColor = RGBColor(90, 60, 160);
+
 /// The file of the multirotor's figure (attitude, tilt, rotor speeds, gear load), drawn for multirotor runs only.
 pub const VEHICLE_FIGURE: &str = "vehicle.png";
 
@@ -87,14 +90,14 @@ pub fn vehicle(scenario: &Scenario, runs: &[ControllerRun]) -> Option<TimeSeries
                 .enumerate()
                 .map(|(i, s)| (s.t_s, vt.value(i, c)))
                 .collect();
-            let shade = (40 + 25 * k as u8).min(230);
+            // one colour for every rotor, the legend's: one entry names them all
             Series::new(
                 if k == 0 {
-                    "rotor speeds".to_string()
+                    format!("rotor speeds (each of the {})", rotors.len())
                 } else {
                     String::new()
                 },
-                RGBColor(shade, shade / 2, 160),
+                ROTOR_COLOR,
                 pts,
             )
             .width(1)
