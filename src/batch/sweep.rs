@@ -3,7 +3,7 @@
 //! only by the swept values), on one rayon pool.
 //!
 //! Files: `sweep.csv` (one row per grid point: the values, the success rate with its Wilson 95 % interval, touchdown
-//! error and maximum tracking error percentiles), `heatmap.png` for a two-parameter grid (success rate, first
+//! error and maximum tracking error percentiles), `heatmap.png` for a two-parameter grid (touchdown p95, first
 //! parameter down, second across), and per point `point-NNN/` with its `runs.csv`, `aggregate.json` and realised
 //! `scenario.toml`. Byte-identical at any thread count: each run depends only on its point, the seed and its id, and
 //! the rows are gathered in order. While it flies, `sweep.journal.csv` keeps every finished run ([`JOURNAL`]): a
@@ -572,45 +572,72 @@ pub fn sweep_csv(axes: &[Axis], points: &[Point]) -> String {
     out
 }
 
-/// A colour from red (0) through yellow to green (1).
-fn rate_color(v: f64) -> plotters::style::RGBColor {
-    let v = v.clamp(0.0, 1.0);
-    let lerp = |a: f64, b: f64, t: f64| (a + (b - a) * t).round() as u8;
-    if v < 0.5 {
-        let t = v / 0.5;
-        plotters::style::RGBColor(
-            lerp(215.0, 250.0, t),
-            lerp(48.0, 220.0, t),
-            lerp(39.0, 90.0, t),
-        )
+/// A sequential colour for `t` in [0, 1]: pale yellow (0) through orange to dark red (1), ColorBrewer's YlOrRd
+/// stops, so a larger touchdown error reads as a darker cell.
+fn error_color(t: f64) -> plotters::style::RGBColor {
+    const STOPS: [(f64, f64, f64); 3] = [
+        (255.0, 255.0, 204.0),
+        (253.0, 141.0, 60.0),
+        (128.0, 0.0, 38.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
     } else {
-        let t = (v - 0.5) / 0.5;
-        plotters::style::RGBColor(
-            lerp(250.0, 26.0, t),
-            lerp(220.0, 150.0, t),
-            lerp(90.0, 65.0, t),
-        )
-    }
+        0.0
+    };
+    let (i, u) = if t < 0.5 {
+        (0, t / 0.5)
+    } else {
+        (1, (t - 0.5) / 0.5)
+    };
+    let lerp = |a: f64, b: f64| (a + (b - a) * u).round() as u8;
+    let (p, q) = (STOPS[i], STOPS[i + 1]);
+    plotters::style::RGBColor(lerp(p.0, q.0), lerp(p.1, q.1), lerp(p.2, q.2))
 }
 
-/// `heatmap.png` of a two-parameter sweep: one cell per grid point, coloured by its success rate and labelled with
-/// the rate, its Wilson interval and the touchdown error's p95.
+/// Where `v` lies in `[lo, hi]` (0 for an empty range).
+fn unit_position(v: f64, (lo, hi): (f64, f64)) -> f64 {
+    if hi > lo { (v - lo) / (hi - lo) } else { 0.0 }
+}
+
+/// `heatmap.png` of a two-parameter sweep: one cell per grid point, coloured by the touchdown error's p95 (the
+/// figure that varies over a grid where every point lands; a colour bar in metres beside it; grey where no run
+/// touched down) and labelled with the success rate, its Wilson interval and the p95.
 pub fn heatmap_png(path: &Path, axes: &[Axis], points: &[Point]) -> Result<(), OutputError> {
     use crate::plot::{draw_err, font, render_png};
     use plotters::prelude::*;
     let what = HEATMAP;
     let (rows, cols) = (axes[0].values.len(), axes[1].values.len());
-    let png = render_png(what, (1200, 900), |root| {
+    let p95s: Vec<f64> = points
+        .iter()
+        .filter_map(|p| p.aggregate.touchdown_error_m.as_ref().map(|t| t.p95))
+        .filter(|v| v.is_finite())
+        .collect();
+    let range = (
+        p95s.iter().copied().fold(f64::INFINITY, f64::min),
+        p95s.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    let range = if p95s.is_empty() {
+        (0.0, 1.0)
+    } else if range.1 > range.0 {
+        range
+    } else {
+        (range.0, range.0 + 1e-3)
+    };
+    let png = render_png(what, (1300, 900), |root| {
         let e = draw_err(what);
         let controller = points.first().map_or("", |p| p.controller.name());
         let runs = points.first().map_or(0, |p| p.aggregate.runs);
         let area = root
             .titled(
-                &format!("Success rate per grid point ({controller}, {runs} runs each)"),
-                font(26),
+                &format!(
+                    "Touchdown error p95 per grid point ({controller}, {runs} runs each; text: success rate, its 95 % CI)"
+                ),
+                font(24),
             )
             .map_err(&e)?;
-        let mut chart = ChartBuilder::on(&area)
+        let (grid_area, bar_area) = area.split_horizontally(1120);
+        let mut chart = ChartBuilder::on(&grid_area)
             .margin(20)
             .x_label_area_size(70)
             .y_label_area_size(110)
@@ -648,10 +675,13 @@ pub fn heatmap_png(path: &Path, axes: &[Axis], points: &[Point]) -> Result<(), O
         for p in points {
             let (r, c) = (p.at[0] as f64, p.at[1] as f64);
             let a = &p.aggregate;
+            let p95 = a.touchdown_error_m.as_ref().map(|t| t.p95);
+            let t = p95.map(|v| unit_position(v, range));
+            let fill = t.map_or(RGBColor(200, 200, 200), error_color);
             chart
                 .draw_series(std::iter::once(Rectangle::new(
                     [(c, r), (c + 1.0, r + 1.0)],
-                    rate_color(a.success_rate).filled(),
+                    fill.filled(),
                 )))
                 .map_err(&e)?;
             chart
@@ -661,21 +691,20 @@ pub fn heatmap_png(path: &Path, axes: &[Axis], points: &[Point]) -> Result<(), O
                 )))
                 .map_err(&e)?;
             let lines = [
+                p95.map_or("no touchdown".into(), |v| format!("touchdown p95 {v:.4} m")),
                 format!("{:.1} % landed", 100.0 * a.success_rate),
                 format!(
                     "95 % CI {:.1} to {:.1} %",
                     100.0 * a.success_rate_ci95[0],
                     100.0 * a.success_rate_ci95[1]
                 ),
-                a.touchdown_error_m
-                    .as_ref()
-                    .map_or("no touchdown".into(), |t| {
-                        format!("touchdown p95 {:.3} m", t.p95)
-                    }),
             ];
+            // white text on the dark end of the scale
+            let ink = if t.is_some_and(|t| t > 0.6) { WHITE } else { BLACK };
             for (k, line) in lines.iter().enumerate() {
-                let style =
-                    font(if k == 0 { 24 } else { 18 }).pos(plotters::style::text_anchor::Pos::new(
+                let style = font(if k == 0 { 24 } else { 18 })
+                    .color(&ink)
+                    .pos(plotters::style::text_anchor::Pos::new(
                         plotters::style::text_anchor::HPos::Center,
                         plotters::style::text_anchor::VPos::Center,
                     ));
@@ -688,6 +717,34 @@ pub fn heatmap_png(path: &Path, axes: &[Axis], points: &[Point]) -> Result<(), O
                     .map_err(&e)?;
             }
         }
+        // the colour bar: the p95 scale in metres
+        let mut bar = ChartBuilder::on(&bar_area)
+            .margin(20)
+            .margin_top(40)
+            .x_label_area_size(70)
+            .y_label_area_size(100)
+            .build_cartesian_2d(0.0..1.0, range.0..range.1)
+            .map_err(&e)?;
+        let dy = crate::plot::tick_decimals(range.1 - range.0, 6);
+        let fy = move |v: &f64| crate::plot::tick_label(*v, dy);
+        bar.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .y_labels(7)
+            .y_label_formatter(&fy)
+            .y_desc("touchdown error p95 (m)")
+            .label_style(font(18))
+            .axis_desc_style(font(20))
+            .draw()
+            .map_err(&e)?;
+        let n = 120;
+        bar.draw_series((0..n).map(|k| {
+            let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+            let lo = range.0 + a * (range.1 - range.0);
+            let hi = range.0 + b * (range.1 - range.0);
+            Rectangle::new([(0.0, lo), (1.0, hi)], error_color(0.5 * (a + b)).filled())
+        }))
+        .map_err(&e)?;
         Ok(())
     })
     .map_err(|e| OutputError::File {
@@ -700,6 +757,26 @@ pub fn heatmap_png(path: &Path, axes: &[Axis], points: &[Point]) -> Result<(), O
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The heatmap's scale is ColorBrewer's YlOrRd from its first stop to its last, darker with every step (so a
+    /// larger p95 never reads as a lighter cell), and a point's place on it is its share of the grid's p95 range.
+    #[test]
+    fn the_heatmap_scale_darkens_with_the_error() {
+        assert_eq!(error_color(0.0), plotters::style::RGBColor(255, 255, 204));
+        assert_eq!(error_color(1.0), plotters::style::RGBColor(128, 0, 38));
+        let lum = |c: plotters::style::RGBColor| {
+            0.2126 * c.0 as f64 + 0.7152 * c.1 as f64 + 0.0722 * c.2 as f64
+        };
+        for k in 0..100 {
+            let (a, b) = (
+                error_color(k as f64 / 100.0),
+                error_color((k + 1) as f64 / 100.0),
+            );
+            assert!(lum(b) < lum(a), "step {k}: {a:?} -> {b:?}");
+        }
+        assert!((unit_position(0.03, (0.01, 0.05)) - 0.5).abs() < 1e-12);
+        assert_eq!(unit_position(0.03, (0.03, 0.03)), 0.0);
+    }
 
     /// Values split at top-level commas only, so vectors and tables can be swept.
     #[test]

@@ -29,6 +29,9 @@ pub struct Series {
     pub line: LineKind,
     /// The points, in order; non-finite values are skipped.
     pub points: Vec<(f64, f64)>,
+    /// A filled circle at every point (for a few measured points joined by a line: the line alone hides where the
+    /// measurements are).
+    pub markers: bool,
 }
 
 impl Series {
@@ -40,7 +43,14 @@ impl Series {
             width_px: 2,
             line: LineKind::Solid,
             points,
+            markers: false,
         }
+    }
+
+    /// The same series with a marker at every point.
+    pub fn with_markers(mut self) -> Series {
+        self.markers = true;
+        self
     }
 
     /// The same series, dashed.

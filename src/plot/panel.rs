@@ -225,6 +225,17 @@ pub fn draw_panel<DB: DrawingBackend>(
             LineKind::Dashed => chart.draw_series(DashedLineSeries::new(pts, 10, 6, style)),
         }
         .map_err(&e)?;
+        if s.markers {
+            let color = s.color;
+            chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .filter(|p| p.0.is_finite() && p.1.is_finite() && p.1 >= y0 && p.1 <= y1)
+                        .map(|&p| Circle::new(p, 5, color.filled())),
+                )
+                .map_err(&e)?;
+        }
     }
     if let Some(rect) = placement {
         draw_legend(what, area, &legend, rect)?;

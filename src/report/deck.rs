@@ -116,11 +116,12 @@ pub fn deck(scenario: &Scenario, runs: &[ControllerRun]) -> Option<TimeSeriesFig
     }
     Some(TimeSeriesFigure {
         title: format!(
-            "{}: the deck's motion and the landing decision ({}; waited {:.1} s, {} wave-offs, {})",
+            "{}: the deck's motion and the landing decision ({}; waited {:.1} s, {} wave-off{}, {})",
             run.scenario_name,
             run.controller,
             record.wait_s,
             record.wave_offs,
+            if record.wave_offs == 1 { "" } else { "s" },
             run.outcome.name()
         ),
         x_range: Some((t0, t1)),

@@ -77,19 +77,20 @@ pub fn tradeoff_figure(scenario: &Scenario, points: &[TradeoffPoint]) -> TimeSer
         panels: vec![
             Panel::new(
                 "RMS tracking error (m)",
-                vec![Series::new(
-                    "true ‖p − p_d‖, RMS",
-                    BLUE,
-                    xs(|p| p.rms_error_m),
-                )],
+                vec![
+                    Series::new("true ‖p − p_d‖, RMS", BLUE, xs(|p| p.rms_error_m)).with_markers(),
+                ],
             ),
             Panel::new(
                 "command jitter (N)",
-                vec![Series::new(
-                    "‖ΔF_c‖ between samples, RMS",
-                    RED,
-                    xs(|p| p.command_jitter_n),
-                )],
+                vec![
+                    Series::new(
+                        "‖ΔF_c‖ between samples, RMS",
+                        RED,
+                        xs(|p| p.command_jitter_n),
+                    )
+                    .with_markers(),
+                ],
             ),
         ],
         size_px: (1200, 800),
