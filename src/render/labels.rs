@@ -63,6 +63,9 @@ pub struct LabelLayout {
     pub inset: Option<ScreenRect>,
 }
 
+/// The least gap between an axis title and any tick label, in pixels at 1080p.
+const AXIS_TITLE_GAP_PX: f32 = 8.0;
+
 /// Places labels one after another, each where it covers the least of what is already there.
 struct Placer {
     frame: ScreenRect,
@@ -265,8 +268,11 @@ pub(super) fn build_labels(
                 let lh = o.atlas.line_height(TextSize::Label);
                 let mut pos = q + dir * 44.0 * s - Vec2::new(tw * 0.5, lh * 0.5);
                 let step = dir.normalize_or(Vec2::Y) * 3.0 * s;
+                // a gap of a space's width from every tick label: a title that only touched one read as one word
+                // with it ("-100y (m)")
+                let gap = AXIS_TITLE_GAP_PX * s;
                 for _ in 0..60 {
-                    let r = ScreenRect::new(pos.x, pos.y, tw, lh);
+                    let r = ScreenRect::new(pos.x, pos.y, tw, lh).grown(gap);
                     if !layout.tick_labels.iter().any(|t| t.intersects(&r)) {
                         break;
                     }
@@ -530,6 +536,16 @@ mod tests {
         let l = layout(CameraKind::Overview, 1920, 1080, paper().end_s);
         let y = &l.axis_titles.iter().find(|(n, _)| n == "y (m)").unwrap().1;
         assert!(l.tick_labels.iter().all(|t| !t.intersects(y)));
+        // and not touching either: "-100y (m)" read as one word (a gap of AXIS_TITLE_GAP_PX at 1080p, less a
+        // pixel of rounding)
+        for (name, r) in &l.axis_titles {
+            assert!(
+                l.tick_labels
+                    .iter()
+                    .all(|t| !t.intersects(&r.grown(AXIS_TITLE_GAP_PX - 1.0))),
+                "{name} touches a tick label"
+            );
+        }
         let g1 = &l
             .marker_labels
             .iter()

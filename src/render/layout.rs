@@ -25,6 +25,14 @@ impl ScreenRect {
         }
     }
 
+    /// The rectangle grown by `d` on every side.
+    pub fn grown(&self, d: f32) -> ScreenRect {
+        ScreenRect {
+            min: self.min - Vec2::splat(d),
+            max: self.max + Vec2::splat(d),
+        }
+    }
+
     /// Whether the two share an area (touching edges do not).
     pub fn intersects(&self, o: &ScreenRect) -> bool {
         self.overlap_area(o) > 0.0

@@ -39,6 +39,10 @@ pub(super) fn build_uav_in_view(
     );
 }
 
+/// The generic airframe's rotor discs (the point-force body, which has no rotors of its own): a light grey that
+/// stands out on the dark deck, the red target star and the sea.
+const GENERIC_ROTOR: Rgba = Rgba::rgb(205, 208, 216);
+
 /// The UAV: fuselage, four arms with rotors, landing gear. `scale` enlarges it about its feet (for far cameras).
 #[allow(clippy::too_many_arguments)]
 fn build_uav(
@@ -85,13 +89,8 @@ fn build_uav(
         let hub = m * Mat4::from_translation(dir * arm_len + Vec3::Z * he.z * 0.5);
         t.cylinder(&hub, 0.08, 0.16, 8, dark);
         let rotor = m * Mat4::from_translation(dir * arm_len + Vec3::Z * (he.z * 0.5 + 0.16));
-        t.cylinder(
-            &rotor,
-            arm_len * 0.42,
-            0.02,
-            20,
-            Rgba::rgb(70, 72, 80).linear(),
-        );
+        // light discs: the dark arms alone left the UAV invisible on the dark deck and the red star in the inset
+        t.cylinder(&rotor, arm_len * 0.42, 0.02, 20, GENERIC_ROTOR.linear());
     }
     if u.gear_stroke_m > 0.0 {
         build_legs(t, &m, u, he, &snap.leg_compression_m, dark);
