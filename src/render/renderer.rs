@@ -190,6 +190,7 @@ impl Renderer {
                     &mut self.tris,
                     &mut self.hull,
                     &scene.ship,
+                    scene.target_radius_m,
                     snap,
                     cam.unscale(),
                 );

@@ -81,6 +81,8 @@ pub struct Scene {
     pub touchdown: Option<(f64, Vec3)>,
     /// The ship's shape.
     pub ship: ShipGeometry,
+    /// `touchdown.target_radius_m`: a first contact farther from the target is `off_target` (drawn on the deck).
+    pub target_radius_m: f64,
     /// The ship's motion (analytic: heave, pitch, roll and forward speed).
     pub ship_motion: ShipMotion,
     /// The UAV's shape.
@@ -218,6 +220,7 @@ impl Scene {
                 .collect();
         }
         Scene {
+            target_radius_m: scenario.touchdown.target_radius_m(),
             scenario_name: scenario.name.clone(),
             controller: run.controller.clone(),
             outcome: run.outcome.name().to_string(),

@@ -55,6 +55,7 @@ pub(super) fn build_ship(
     t: &mut Triangles,
     cache: &mut HullCache,
     g: &ShipGeometry,
+    target_radius_m: f64,
     snap: &SceneSnapshot,
     unscale: Vec3,
 ) {
@@ -159,7 +160,8 @@ pub(super) fn build_ship(
         t.cuboid_two_tone(&mm, d.half_extents_m.as_vec3(), hull_c, deck_c);
     }
 
-    // deck markings: edge lines, centreline, touchdown circle, the red star on the target
+    // deck markings: edge lines, centreline, the deck's landing circle, the red star on the target and the
+    // on-target radius
     let paint = m * Mat4::from_translation(Vec3::new(0.0, 0.0, f + 0.03));
     let white = Rgba::rgb(235, 235, 235).linear();
     let yellow = Rgba::rgb(235, 200, 40).linear();
@@ -174,6 +176,13 @@ pub(super) fn build_ship(
         * Mat4::from_translation(Vec3::new(tgt.x, tgt.y, f + 0.05))
         * Mat4::from_rotation_z(-std::f32::consts::FRAC_PI_2);
     t.star(&star, 2.0, palette::TARGET.linear());
+    // the on-target radius (`touchdown.target_radius_m`; beyond it a landing is `off_target`): a white ring over
+    // the star, 10 cm wide
+    let r = target_radius_m as f32;
+    if r > 0.05 {
+        let on_target = m * Mat4::from_translation(Vec3::new(tgt.x, tgt.y, f + 0.06));
+        t.ring(&on_target, r - 0.05, r + 0.05, 64, white);
+    }
 }
 
 /// What a hull triangle is part of.
@@ -381,7 +390,7 @@ mod tests {
             trail_len: 0,
             leg_compression_m: [0.0; 4],
         };
-        build_ship(&mut t, &mut HullCache::default(), &g, &snap, Vec3::ONE);
+        build_ship(&mut t, &mut HullCache::default(), &g, 1.0, &snap, Vec3::ONE);
         let d = part(&g, ShipPartKind::FlightDeck);
         let (c, h) = (d.center_m.as_vec3(), d.half_extents_m.as_vec3());
         let top = c.z + h.z;
