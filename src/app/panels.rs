@@ -42,7 +42,7 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
 
 pub(super) const ERROR_COLOR: Color32 = Color32::from_rgb(255, 110, 100);
 /// The compared run's figures, in the colour of its lines on the plots.
-const COMPARE_TEXT: Color32 = Color32::from_rgb(250, 190, 60);
+const COMPARE_TEXT: Color32 = super::plots::COMPARE_COLOR;
 
 /// Keyboard shortcuts (ignored while a text field has the focus).
 pub fn handle_keys(ctx: &egui::Context, state: &mut AppState, actions: &mut UiActions) {

@@ -16,7 +16,8 @@ const AXIS_COLORS: [Color32; 3] = [
     Color32::from_rgb(90, 150, 240),
 ];
 const NORM_COLOR: Color32 = Color32::from_rgb(240, 240, 240);
-const COMPARE_COLOR: Color32 = Color32::from_rgb(250, 190, 60);
+/// The compared run's lines (and its figures in the readouts).
+pub(super) const COMPARE_COLOR: Color32 = Color32::from_rgb(250, 190, 60);
 /// The run before the last edit: grey, under everything else.
 const BEFORE_COLOR: Color32 = Color32::from_rgb(140, 140, 150);
 /// The overlaid runs' lines: drawn first and wider than the shown run's, so where the runs coincide the shown run's

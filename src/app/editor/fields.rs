@@ -1,7 +1,7 @@
 //! The editor's fields: a value edited with its key path, its problem framed and written beside it.
 
 use super::super::panels::ERROR_COLOR;
-use crate::app::state::errors_under;
+use crate::app::state::{errors_under, is_under};
 use crate::scenario::{Axes3, FieldError};
 use egui::{DragValue, RichText};
 
@@ -143,15 +143,8 @@ impl<'e> Fields<'e> {
         let left: Vec<&FieldError> = self
             .errors
             .iter()
-            .filter(|e| {
-                prefix.is_empty() || errors_under(std::slice::from_ref(*e), prefix).count() > 0
-            })
-            .filter(|e| {
-                !self
-                    .shown
-                    .iter()
-                    .any(|p| errors_under(std::slice::from_ref(*e), p).count() > 0)
-            })
+            .filter(|e| prefix.is_empty() || is_under(&e.path, prefix))
+            .filter(|e| !self.shown.iter().any(|p| is_under(&e.path, p)))
             .collect();
         for e in left {
             ui.add(egui::Label::new(RichText::new(e.to_string()).color(ERROR_COLOR)).wrap());

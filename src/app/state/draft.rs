@@ -46,16 +46,19 @@ impl AppState {
     }
 }
 
-/// The problems whose key path is `path` or lies under it (`path[…]` or `path.…`, not `path_other`).
+/// Whether the key path `key` is `path` or lies under it (`path[…]` or `path.…`, not `path_other`).
+pub fn is_under(key: &str, path: &str) -> bool {
+    key == path
+        || (key.starts_with(path)
+            && matches!(key.as_bytes().get(path.len()), Some(b'[') | Some(b'.')))
+}
+
+/// The problems whose key path is `path` or lies under it ([`is_under`]).
 pub fn errors_under<'a>(
     errors: &'a [FieldError],
     path: &'a str,
 ) -> impl Iterator<Item = &'a FieldError> + 'a {
-    errors.iter().filter(move |e| {
-        e.path == path
-            || (e.path.starts_with(path)
-                && matches!(e.path.as_bytes().get(path.len()), Some(b'[') | Some(b'.')))
-    })
+    errors.iter().filter(move |e| is_under(&e.path, path))
 }
 
 /// The sections the panels fit to a scenario that has none, each with the defaults its documentation gives (a

@@ -12,7 +12,7 @@ mod playback;
 mod rerun;
 mod run_view;
 
-pub use draft::{errors_under, sections};
+pub use draft::{errors_under, is_under, sections};
 pub use playback::{Jump, Playback, SPEED_RANGE};
 pub use rerun::{RerunError, RunRequest, RunResponse, compute};
 pub use run_view::{MAX_PLOT_POINTS, PlotData, RunView, Series, decimate, gear_height_over_deck_m};
